@@ -1,5 +1,6 @@
 # pushgrasp::link — transports (serial, TCP, SocketCAN, slcan, in-process bus), the message
-# channel, robot sessions and the fleet, candump-format traffic logs. POSIX.
+# channel, robot sessions and the fleet, candump-format traffic logs, the object pose input
+# (motion capture over UDP, stdin or a descriptor). POSIX.
 add_library(pushgrasp_link STATIC
   src/transport.cpp
   src/fd_stream.cpp
@@ -8,7 +9,8 @@ add_library(pushgrasp_link STATIC
   src/memory_bus.cpp
   src/candump_log.cpp
   src/channel.cpp
-  src/fleet.cpp)
+  src/fleet.cpp
+  src/pose_input.cpp)
 add_library(pushgrasp::link ALIAS pushgrasp_link)
 target_include_directories(pushgrasp_link PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -13,3 +13,8 @@ target_link_libraries(test_link_vcan PRIVATE pushgrasp::link)
 pushgrasp_host_warnings(test_link_vcan)
 add_test(NAME "test_link_vcan: SocketCAN on vcan0" COMMAND test_link_vcan vcan0)
 set_tests_properties("test_link_vcan: SocketCAN on vcan0" PROPERTIES SKIP_RETURN_CODE 77 LABELS unit)
+
+# Object pose input (motion capture → host): parser, UDP over loopback, pipes as fd:N and stdin.
+pushgrasp_add_test(NAME test_pose_input
+  SOURCES test_pose_input.cpp
+  LIBRARIES pushgrasp::link)
