@@ -26,7 +26,8 @@ endif()
 # core behind a sim HAL on an emulated CAN bus; missions streamed by host link sessions.
 add_library(pushgrasp_emulator
   src/emulated_robot.cpp
-  src/emulated_mission.cpp)
+  src/emulated_mission.cpp
+  src/object_feedback.cpp)
 add_library(pushgrasp::emulator ALIAS pushgrasp_emulator)
 target_include_directories(pushgrasp_emulator PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <memory>
 #include <numbers>
+#include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -121,6 +123,15 @@ MissionOutcome superviseMission(link::Fleet& fleet, const Mission& mission, cons
       a.max_solve = std::max<std::uint32_t>(a.max_solve, st.mpc_solve_time_us);
     }
   };
+  if (opt.object_feedback) {
+    opt.object_feedback->on_event = [&](double t, const std::string& what) {
+      std::ostringstream s;
+      s.setf(std::ios::fixed);
+      s.precision(3);
+      s << "t=" << static_cast<double>(fleet.now()) * 1e-6 << "s object (reference time " << t << " s): " << what;
+      out.events.push_back(s.str());
+    };
+  }
   std::size_t longest = 0;
   for (const RobotMission& r : mission.robots) {
     fleet.addRobot(r.node, r.parameters, r.reference);
@@ -232,6 +243,8 @@ MissionOutcome superviseMission(link::Fleet& fleet, const Mission& mission, cons
         }
         break;
       case Phase::running: {
+        if (opt.object_feedback)
+          opt.object_feedback->apply(fleet, (static_cast<double>(now) - static_cast<double>(out.start_time_us)) * 1e-6);
         bool all_buffered = true;
         for (const RobotMission& r : mission.robots)
           all_buffered = all_buffered && fleet.robot(r.node).acked_points >= r.reference.size();
@@ -290,6 +303,7 @@ MissionOutcome superviseMission(link::Fleet& fleet, const Mission& mission, cons
     out.robots.push_back(t);
   }
   out.report = fleet.report();
+  if (opt.object_feedback) opt.object_feedback->on_event = nullptr;
   fleet.on_event = nullptr;
   fleet.on_status = nullptr;
   return out;
@@ -320,6 +334,18 @@ EmulatedMissionResult runEmulatedMission(const planner::Plan& plan, const Emulat
   const Mission mission = missionFromPlan(plan);
   const planner::References& refs = plan.references;
   const planner::Trajectory& trajectory = plan.scenario.trajectory;
+  std::optional<ObjectFeedback> feedback;
+  link::FleetConfig fleet_config = options.fleet;
+  if (options.object_feedback) {
+    const PoseSensorOptions& ps = options.pose_sensor;
+    if (!(ps.rate_hz > 0.0 && ps.rate_hz <= 1000.0) || !(ps.latency >= 0.0 && ps.latency <= 1.0) ||
+        !(ps.position_noise >= 0.0 && ps.position_noise <= 0.1) || !(ps.angle_noise >= 0.0 && ps.angle_noise <= 1.0))
+      throw std::invalid_argument(
+          "pose sensor: rate_hz must be in (0, 1000], latency in [0, 1] s, position_noise in [0, 0.1] m, "
+          "angle_noise in [0, 1] rad");
+    feedback.emplace(plan, mission, *options.object_feedback);
+    if (fleet_config.max_ahead_points == 0) fleet_config.max_ahead_points = requiredAheadPoints(mission);
+  }
   Emulator emu(emulatorForPlan(plan, mission, options));
   emu.setRecording(options.record_trace);
   auto port = emu.connectHost("host");
@@ -327,7 +353,7 @@ EmulatedMissionResult runEmulatedMission(const planner::Plan& plan, const Emulat
   if (!options.log_path.empty()) log = std::make_unique<link::TrafficLog>(options.log_path);
   link::ChannelOptions channel;
   channel.log = log.get();
-  link::Fleet fleet(*port, options.fleet, emu.clock(), channel);
+  link::Fleet fleet(*port, fleet_config, emu.clock(), channel);
 
   const std::size_t n = mission.robots.size();
   EmulatedMissionResult result;
@@ -342,14 +368,27 @@ EmulatedMissionResult runEmulatedMission(const planner::Plan& plan, const Emulat
     const double c = std::cos(o.theta), s = std::sin(o.theta);
     return Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
   };
+  // The reference as streamed (with object feedback: corrected), interpolated at time t.
   const auto referenceAt = [&](std::size_t i, double t) {
-    const auto& samples = refs.agents[i].samples;
+    const auto& points = fleet.robot(mission.robots[i].node).reference;
+    const auto at = [&](std::size_t k) { return Eigen::Vector2d(q16(points[k].x_m_q16), q16(points[k].y_m_q16)); };
     const double u = std::max(0.0, t / refs.dt);
     const auto k = static_cast<std::size_t>(std::floor(u));
-    if (k + 1 >= samples.size()) return Eigen::Vector2d(samples.back().x, samples.back().y);
+    if (k + 1 >= points.size()) return at(points.size() - 1);
     const double a = u - static_cast<double>(k);
-    return Eigen::Vector2d((1.0 - a) * samples[k].x + a * samples[k + 1].x, (1.0 - a) * samples[k].y + a * samples[k + 1].y);
+    return Eigen::Vector2d((1.0 - a) * at(k) + a * at(k + 1));
   };
+  // The pose sensor (motion capture stand-in): captures queued until their delivery time.
+  struct Capture {
+    std::uint64_t deliver_us;
+    double t;
+    Pose2 pose;
+  };
+  std::deque<Capture> captures;
+  std::mt19937_64 sensor_rng(options.pose_sensor.seed);
+  std::normal_distribution<double> unit_noise(0.0, 1.0);
+  std::uint64_t next_capture_us = 0;
+  const auto sensorPeriodUs = static_cast<std::uint64_t>(std::llround(1e6 / options.pose_sensor.rate_hz));
   for (std::size_t i = 0; i < n; ++i) {
     last_position[i] = emu.world().agentPosition(i);
     last_relative[i] = inObjectFrame(emu.world().objectPose(), last_position[i]);
@@ -369,6 +408,22 @@ EmulatedMissionResult runEmulatedMission(const planner::Plan& plan, const Emulat
     const World& w = emu.world();
     const double t = start == 0 ? -1.0 : (static_cast<double>(emu.nowUs()) - static_cast<double>(start)) * 1e-6;
     const Pose2 pose = w.objectPose();
+    if (feedback && start != 0) {
+      const PoseSensorOptions& ps = options.pose_sensor;
+      const std::uint64_t now_us = emu.nowUs();
+      if (now_us >= next_capture_us && (ps.fails_at < 0.0 || t < ps.fails_at)) {
+        Capture c{now_us + static_cast<std::uint64_t>(std::llround(ps.latency * 1e6)), t, pose};
+        c.pose.x += ps.position_noise * unit_noise(sensor_rng);
+        c.pose.y += ps.position_noise * unit_noise(sensor_rng);
+        c.pose.theta += ps.angle_noise * unit_noise(sensor_rng);
+        captures.push_back(c);
+        next_capture_us = std::max(next_capture_us + sensorPeriodUs, now_us);
+      }
+      while (!captures.empty() && captures.front().deliver_us <= now_us) {
+        feedback->observe(captures.front().t, captures.front().pose);
+        captures.pop_front();
+      }
+    }
     const planner::Pose2 r = planner::objectPoseAt(trajectory, refs, std::max(0.0, t));
     const Pose2 ref{r.x, r.y, r.theta};
     const bool pushing = t > refs.push_start + 1e-9 && t <= refs.push_end + 1e-9;
@@ -415,10 +470,15 @@ EmulatedMissionResult runEmulatedMission(const planner::Plan& plan, const Emulat
       result.trace_time.push_back(t);
       result.object_reference.push_back(ref);
       result.robot_reference.push_back(std::move(robot_ref));
+      if (feedback)
+        result.trace_correction.push_back(
+            feedback->correctionAt(static_cast<std::size_t>(std::max(0.0, std::round(t / refs.dt)))));
     }
   };
 
+  if (feedback) sup.object_feedback = &*feedback;
   result.mission = superviseMission(fleet, mission, sup);
+  if (feedback) result.feedback = feedback->summary();
   result.simulated_time = static_cast<double>(result.steps) * emu.world().timeStep();
   result.delta = relative_motion / trajectory.pathLength();
   result.mean_deviation = push_steps ? deviation_sum / static_cast<double>(push_steps) : 0.0;

@@ -129,6 +129,11 @@ WheelSpeeds Controller::slew(WheelSpeeds target) const {
   return {step(command_.left, target.left), step(command_.right, target.right)};
 }
 
+Real errorDistance(Real dx, Real dy) {
+  const fx::Q<28> x = dx.as<28>(), y = dy.as<28>();
+  return fx::sqrt(x * x + y * y).as<20>();
+}
+
 bool Controller::tick(std::uint64_t now_us, bool host_silent) {
   if (!ticking_) {
     ticking_ = true;
@@ -173,7 +178,7 @@ bool Controller::tick(std::uint64_t now_us, bool host_silent) {
     const std::uint64_t t1 = hal_.nowUs();
     solve_time_us_ = static_cast<std::uint32_t>(t1 - t0 > 0xFFFFFFFFU ? 0xFFFFFFFFU : t1 - t0);
     const Pose& e = mpc_.initialError();
-    tracking_error_ = fx::sqrt(e.x * e.x + e.y * e.y);
+    tracking_error_ = errorDistance(e.x, e.y);
     if (last_result_.saturated) {
       supervisor_.flag(proto::fault::wheel_saturation);
     }

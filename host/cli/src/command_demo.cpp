@@ -51,6 +51,13 @@ struct DemoOptions {
   bool no_figures = false;
   double contact_friction = -1.0;
   bool json = false;
+  bool object_feedback = false;
+  double feedback_gain = sim::ObjectFeedbackOptions{}.position_gain;
+  double feedback_integral = sim::ObjectFeedbackOptions{}.position_integral;
+  double pose_rate = sim::PoseSensorOptions{}.rate_hz;
+  double pose_latency_ms = sim::PoseSensorOptions{}.latency * 1000.0;
+  double pose_noise_mm = sim::PoseSensorOptions{}.position_noise * 1000.0;
+  double pose_fails_at = -1.0;
 };
 
 void writeTrace(const sim::EmulatedMissionResult& r, const std::string& path) {
@@ -63,6 +70,8 @@ void writeTrace(const sim::EmulatedMissionResult& r, const std::string& path) {
     f << ',' << p << "x," << p << "y," << p << "theta," << p << "ref_x," << p << "ref_y," << p << "est_x," << p
       << "est_y," << p << "left_sps," << p << "right_sps," << p << "fx," << p << "fy," << p << "gap," << p << "state";
   }
+  const bool corrected = !r.trace_correction.empty();
+  if (corrected) f << ",corr_dx,corr_dy,corr_dtheta";
   f << '\n';
   char buf[64];
   const auto num = [&](double v) {
@@ -81,6 +90,10 @@ void writeTrace(const sim::EmulatedMissionResult& r, const std::string& path) {
         << num(ref.y()) << ',' << num(a.estimate.x) << ',' << num(a.estimate.y) << ',' << a.left_steps_per_s << ','
         << a.right_steps_per_s << ',' << num(a.force.x()) << ',' << num(a.force.y()) << ',' << num(a.gap) << ','
         << a.state;
+    }
+    if (corrected) {
+      const auto& c = r.trace_correction[k];
+      f << ',' << num(c.dx) << ',' << num(c.dy) << ',' << num(c.dtheta);
     }
     f << '\n';
   }
@@ -139,6 +152,17 @@ nlohmann::json summaryJson(const planner::Plan& plan, const sim::EmulatedMission
   j["contacts"] = contacts;
   j["agent_radius"] = plan.scenario.agents.radius;
   j["events"] = r.mission.events;
+  if (r.feedback) {
+    const auto& f = *r.feedback;
+    j["object_feedback"] = {{"poses", f.poses},
+                            {"used", f.used},
+                            {"rejected", f.rejected},
+                            {"losses", f.losses},
+                            {"points_rewritten", f.points_rewritten},
+                            {"max_offset", f.max_offset},
+                            {"max_angle", f.max_angle},
+                            {"max_error", f.max_error}};
+  }
   return j;
 }
 
@@ -182,8 +206,25 @@ int runDemo(const DemoOptions& o) {
     mo.silent_robot = static_cast<std::size_t>(o.silent_node - 1);
     mo.silence_at = o.silent_at;
   }
+  if (o.object_feedback) {
+    sim::ObjectFeedbackOptions fo;
+    fo.position_gain = fo.angle_gain = o.feedback_gain;
+    fo.position_integral = fo.angle_integral = o.feedback_integral;
+    mo.object_feedback = fo;
+    mo.pose_sensor.rate_hz = o.pose_rate;
+    mo.pose_sensor.latency = o.pose_latency_ms / 1000.0;
+    mo.pose_sensor.position_noise = o.pose_noise_mm / 1000.0;
+    mo.pose_sensor.angle_noise = mo.pose_sensor.position_noise * 4.0;  // ≈ 0.5 mm over a 0.12 m marker spread
+    mo.pose_sensor.seed = o.seed;
+    mo.pose_sensor.fails_at = o.pose_fails_at;
+  }
   const auto t2 = std::chrono::steady_clock::now();
-  const sim::EmulatedMissionResult r = sim::runEmulatedMission(plan, mo);
+  sim::EmulatedMissionResult r;
+  try {
+    r = sim::runEmulatedMission(plan, mo);
+  } catch (const std::invalid_argument& e) {
+    throw UserError(std::string("demo: ") + e.what());
+  }
   const auto t3 = std::chrono::steady_clock::now();
   const double plan_wall = std::chrono::duration<double>(t1 - t0).count();
   const double run_wall = std::chrono::duration<double>(t3 - t2).count();
@@ -226,6 +267,16 @@ int runDemo(const DemoOptions& o) {
                 static_cast<unsigned long long>(r.bus.corrupted));
     std::printf("time         %.1f s simulated in %.3f s wall (%.0fx real time), plan %.2f s\n", r.simulated_time,
                 run_wall, run_wall > 0 ? r.simulated_time / run_wall : 0.0, plan_wall);
+    if (r.feedback) {
+      const auto& f = *r.feedback;
+      std::printf("feedback     object poses %llu used, %llu rejected, %llu lost; correction max %.4f m / %.4f rad\n",
+                  static_cast<unsigned long long>(f.used), static_cast<unsigned long long>(f.rejected),
+                  static_cast<unsigned long long>(f.losses), f.max_offset, f.max_angle);
+    } else {
+      std::printf("feedback     none (open loop; --object-feedback corrects the references from the object's pose)\n");
+    }
+    for (const auto& ev : r.mission.events)
+      if (ev.find(" object ") != std::string::npos) std::printf("event        %s\n", ev.c_str());
     if (r.mission.emergency_stopped) std::printf("fleet\n%s", r.mission.report.c_str());
     std::printf("wrote        %s/{plan.json,demo.json,trace.csv,bus.log%s}\n", o.out.c_str(),
                 figures ? ",configuration.png,object_path.png,robot_paths.png" : "");
@@ -257,6 +308,25 @@ void addDemoCommand(CLI::App& app, int& status) {
   cmd->add_option("--contact-friction", opts->contact_friction,
                   "Bumper-object friction in the emulator (default: the scenario's contact_friction)")
       ->check(CLI::Range(0.0, 2.0));
+  cmd->add_flag("--object-feedback", opts->object_feedback,
+                "Correct the robots' references during the push from the object's pose (emulated motion capture)");
+  cmd->add_option("--feedback-gain", opts->feedback_gain, "Object feedback: proportional gain K_p (position and angle)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--feedback-integral", opts->feedback_integral, "Object feedback: integral gain K_i [1/s]")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--pose-rate", opts->pose_rate, "Emulated motion capture rate [Hz]")
+      ->check(CLI::Range(0.1, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--pose-latency-ms", opts->pose_latency_ms, "Emulated motion capture latency [ms]")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
+  cmd->add_option("--pose-noise-mm", opts->pose_noise_mm, "Emulated motion capture position noise (std. dev.) [mm]")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  cmd->add_option("--pose-fails-at", opts->pose_fails_at, "Emulated motion capture stops at this time [s after the start]")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-figures", opts->no_figures, "Do not draw the figures");
   cmd->add_flag("--json", opts->json, "Print the summary as JSON");
   cmd->callback([opts, &status] { status = runDemo(*opts); });

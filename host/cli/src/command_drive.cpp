@@ -4,6 +4,9 @@
 // end of run; live status on a terminal; Ctrl-C or any robot's fault e-stops the whole team.
 // URL: can:IFACE, slcan:TTY@BITRATE, serial:TTY@BAUD, tcp:HOST:PORT, or sim (emulated robots
 // in this process, placed at the plan's start poses, in simulated time).
+// --object-pose SOURCE: object feedback (sim::ObjectFeedback) from motion capture
+// (udp:PORT, udp:HOST:PORT, stdin, fd:N; format in host/link/README.md) or, with --link sim,
+// from the emulator's world (sim).
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
@@ -20,6 +23,7 @@
 #include "commands.hpp"
 #include "plan_json.hpp"
 #include "pushgrasp/link/fleet.hpp"
+#include "pushgrasp/link/pose_input.hpp"
 #include "pushgrasp/link/transport.hpp"
 #include "pushgrasp/sim/emulated_mission.hpp"
 
@@ -33,6 +37,8 @@ struct DriveOptions {
   std::string log;
   bool fd = false;
   bool quiet = false;
+  std::string object_pose;
+  double feedback_integral = sim::ObjectFeedbackOptions{}.position_integral;
 };
 
 std::string statusLine(const link::Fleet& fleet, std::uint64_t start_us) {
@@ -93,20 +99,66 @@ int runDrive(const DriveOptions& o) {
   link::ChannelOptions channel;
   channel.log = log.get();
   channel.use_can_fd = o.fd;
-  link::Fleet fleet(*transport, link::FleetConfig{}, clock, channel);
+  // Object feedback: the emulator's world, or a motion-capture input.
+  std::optional<sim::ObjectFeedback> feedback;
+  std::unique_ptr<link::PoseInput> pose_input;
+  link::FleetConfig fleet_config;
+  if (!o.object_pose.empty()) {
+    if (o.object_pose == "sim" && !emulator)
+      throw UserError("--object-pose sim: needs --link sim (the emulator's world); real robots need motion capture "
+                      "(udp:PORT, udp:HOST:PORT, stdin or fd:N)");
+    if (o.object_pose != "sim") {
+      try {
+        pose_input = link::openPoseInput(o.object_pose);
+      } catch (const link::LinkError& e) {
+        throw UserError(std::string("--object-pose: ") + e.what());
+      }
+    }
+    sim::ObjectFeedbackOptions fo;
+    fo.position_integral = fo.angle_integral = o.feedback_integral;
+    try {
+      feedback.emplace(plan, mission, fo);
+    } catch (const std::invalid_argument& e) {
+      throw UserError(o.plan + ": " + e.what());
+    }
+    fleet_config.max_ahead_points = sim::requiredAheadPoints(mission);
+  }
+  link::Fleet fleet(*transport, fleet_config, clock, channel);
+  const auto referenceTime = [&fleet](double age_s) {
+    return (static_cast<double>(fleet.now()) - static_cast<double>(fleet.startTimeUs())) * 1e-6 - age_s;
+  };
 
   link::installInterruptHandler();
   const bool tty = !o.quiet && isatty(STDOUT_FILENO) != 0;
   sim::SuperviseOptions so;
   if (emulator) {
     sim::Emulator* emu = emulator.get();
-    so.idle = [emu] { emu->step(); };
+    const bool world_poses = feedback && o.object_pose == "sim";
+    std::uint64_t next_pose_us = 0;
+    so.idle = [&, emu, world_poses]() mutable {
+      emu->step();
+      // The emulator's world as the object's pose sensor, 50 Hz once the team has a start time.
+      if (world_poses && fleet.startTimeUs() != 0 && emu->nowUs() >= next_pose_us) {
+        feedback->observe(referenceTime(0.0), emu->world().objectPose());
+        next_pose_us = emu->nowUs() + 20'000;
+      }
+    };
   } else {
     so.idle = [] { std::this_thread::sleep_for(std::chrono::microseconds(500)); };
   }
   so.interrupted = [] { return link::interruptRequested(); };
   auto last_print = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  bool pose_input_closed = false;
   so.on_round = [&](const link::Fleet& f) {
+    if (pose_input) {
+      const std::optional<link::PoseFix> fix = pose_input->poll();
+      if (fix && f.startTimeUs() != 0) feedback->observe(referenceTime(fix->age_s), {fix->x, fix->y, fix->theta});
+      if (pose_input->closed() && !pose_input_closed) {
+        pose_input_closed = true;
+        if (!o.quiet) std::fprintf(stderr, "pushgrasp: drive: %s: end of input (object feedback holds its correction)\n",
+                                   pose_input->describe().c_str());
+      }
+    }
     if (!tty) return;
     const auto now = std::chrono::steady_clock::now();
     if (now - last_print < std::chrono::milliseconds(200)) return;
@@ -114,6 +166,7 @@ int runDrive(const DriveOptions& o) {
     std::printf("\r\033[K%s", statusLine(f, f.startTimeUs()).c_str());
     std::fflush(stdout);
   };
+  if (feedback) so.object_feedback = &*feedback;
   sim::MissionOutcome out;
   try {
     out = sim::superviseMission(fleet, mission, so);
@@ -129,6 +182,17 @@ int runDrive(const DriveOptions& o) {
       std::printf("robot %-3u %s, last %s/%s, tracking (own estimate) max %.4f m mean %.4f m, faults 0x%x\n",
                   static_cast<unsigned>(r.node), r.phase.c_str(), r.last_state.c_str(), r.last_stop_reason.c_str(),
                   r.max_tracking_error, r.mean_tracking_error, static_cast<unsigned>(r.fault_flags));
+    if (feedback) {
+      const auto& f = feedback->summary();
+      std::printf("feedback %s: %llu poses, %llu used, %llu rejected, %llu lost; correction max %.4f m / %.4f rad\n",
+                  pose_input ? pose_input->describe().c_str() : "sim", static_cast<unsigned long long>(f.poses),
+                  static_cast<unsigned long long>(f.used), static_cast<unsigned long long>(f.rejected),
+                  static_cast<unsigned long long>(f.losses), f.max_offset, f.max_angle);
+    }
+    if (pose_input && pose_input->counters().rejected > 0)
+      std::printf("feedback %llu malformed pose lines, last: %s\n",
+                  static_cast<unsigned long long>(pose_input->counters().rejected),
+                  pose_input->counters().last_error.c_str());
   }
   if (out.completed) {
     if (!o.quiet) std::printf("drive   completed: every robot executed its reference\n");
@@ -152,6 +216,12 @@ void addDriveCommand(CLI::App& app, int& status) {
   cmd->add_option("--nodes", opts->nodes, "Node ids of the plan's robots, in order (default 1,2,...)")->delimiter(',');
   cmd->add_option("--log", opts->log, "candump-format log of the CAN traffic");
   cmd->add_flag("--fd", opts->fd, "Send CAN FD frames (CAN transports that support them)");
+  cmd->add_option("--object-pose", opts->object_pose,
+                  "Object feedback from the object's pose: udp:PORT | udp:HOST:PORT | stdin | fd:N (lines 'x y theta "
+                  "[age_ms]'), or sim (the emulator's world, with --link sim)");
+  cmd->add_option("--feedback-integral", opts->feedback_integral, "Object feedback: integral gain K_i [1/s]")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   cmd->add_flag("--quiet,-q", opts->quiet, "Only print the outcome of a failed run");
   cmd->callback([opts, &status] { status = runDrive(*opts); });
 }

@@ -426,7 +426,13 @@ void Fleet::serviceRobot(RobotSession& r, std::uint64_t now) {
   std::int64_t window = static_cast<std::int64_t>(r.buffer_free) - in_flight_points;
   std::uint32_t limit = static_cast<std::uint32_t>(r.reference.size());
   if (config_.max_ahead_points != 0) {
-    const std::uint32_t executing = r.last_status ? r.last_status->executing_index : 0U;
+    // The point the robot tracks: its last report, or later by the bus clock once it runs
+    // (reports come every telemetry period, the clock advances every round).
+    std::uint32_t executing = r.last_status ? r.last_status->executing_index : 0U;
+    if (r.start_acked && start_time_us_ != 0 && now > start_time_us_ && r.parameters.reference_period_us != 0) {
+      const std::uint64_t by_clock = (now - start_time_us_) / r.parameters.reference_period_us;
+      executing = std::max(executing, static_cast<std::uint32_t>(std::min<std::uint64_t>(by_clock, 0xFFFFFFFFU)));
+    }
     limit = std::min(limit, executing + config_.max_ahead_points);
   }
   int burst = 0;

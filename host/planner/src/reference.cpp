@@ -15,12 +15,22 @@ std::string fmt(double v) {
   return os.str();
 }
 
-// World velocity of a point fixed at `local` in the object frame.
-Vec2 pointVelocity(const Trajectory& tr, double t, Vec2 local) {
+// The correction `c` a time `dt` later (its rates held).
+PoseCorrection advanced(const PoseCorrection& c, double dt) {
+  PoseCorrection a = c;
+  a.dx += dt * c.dx_rate;
+  a.dy += dt * c.dy_rate;
+  a.dtheta += dt * c.dtheta_rate;
+  return a;
+}
+
+// World velocity of a point fixed at `local` in the frame of the object's commanded pose
+// (trajectory pose at push time t, corrected by c).
+Vec2 pointVelocity(const Trajectory& tr, double t, Vec2 local, const PoseCorrection& c = {}) {
   const Pose2 p = tr.pose(t);
   const Twist2 v = tr.velocity(t);
-  const Vec2 r = rotate(local, p.theta);
-  return Vec2{v.vx, v.vy} + v.omega * perp(r);
+  const Vec2 r = rotate(local, p.theta + c.dtheta);
+  return Vec2{v.vx + c.dx_rate, v.vy + c.dy_rate} + (v.omega + c.dtheta_rate) * perp(r);
 }
 
 // Cubic Hermite curve from p0 (tangent m0) to p1 (tangent m1), σ ∈ [0, 1].
@@ -40,6 +50,35 @@ struct Hermite {
 };
 
 double unwrapNear(double angle, double previous) { return previous + wrapAngle(angle - previous); }
+
+// An agent's sample during the push (t ≥ push_start): its centre fixed at `local` in the
+// frame of the object's commanded pose. `facing_offset` (object frame) is an omnidirectional
+// agent's heading relative to the object.
+ReferenceSample pushSample(const Trajectory& tr, AgentKind kind, double push_start, Vec2 local, double facing_offset,
+                           double t, const PoseCorrection& c, double theta_prev) {
+  ReferenceSample s;
+  s.t = t;
+  const double tp = t - push_start;
+  const Pose2 po = tr.pose(tp);
+  const Vec2 p = Vec2{po.x + c.dx, po.y + c.dy} + rotate(local, po.theta + c.dtheta);
+  const Vec2 v = pointVelocity(tr, tp, local, c);
+  s.x = p.x;
+  s.y = p.y;
+  s.v = norm(v);
+  if (kind == AgentKind::DifferentialDrive) {
+    s.theta = s.v > 0.0 ? unwrapNear(std::atan2(v.y, v.x), theta_prev) : theta_prev;
+    // Heading rate by a central difference of the direction of motion.
+    const double fd = std::min(1e-4, 0.25 * tr.duration());
+    const double ta = std::max(tp - fd, 0.0), tb = std::min(tp + fd, tr.duration());
+    const Vec2 va = pointVelocity(tr, ta, local, advanced(c, ta - tp));
+    const Vec2 vb = pointVelocity(tr, tb, local, advanced(c, tb - tp));
+    s.omega = tb > ta ? wrapAngle(std::atan2(vb.y, vb.x) - std::atan2(va.y, va.x)) / (tb - ta) : 0.0;
+  } else {
+    s.theta = unwrapNear(po.theta + c.dtheta + facing_offset, theta_prev);
+    s.omega = tr.velocity(tp).omega + c.dtheta_rate;
+  }
+  return s;
+}
 
 }  // namespace
 
@@ -66,7 +105,6 @@ References makeReferences(const Trajectory& tr, const Configuration& cfg, const 
   refs.push_end = o.approach_duration + tr.duration();
   const auto steps = static_cast<std::size_t>(std::ceil(refs.push_end / o.dt - 1e-9));
   const Pose2 p0 = tr.pose(0.0);
-  const double fd = std::min(1e-4, 0.25 * tr.duration());
 
   for (std::size_t i = 0; i < cfg.contacts.size(); ++i) {
     const Contact& c = cfg.contacts[i];
@@ -123,23 +161,7 @@ References makeReferences(const Trajectory& tr, const Configuration& cfg, const 
           s.omega = dth * sig_dot;
         }
       } else {
-        const double tp = t - refs.push_start;
-        const Pose2 po = tr.pose(tp);
-        const Vec2 p = transformPoint(po, local);
-        const Vec2 v = pointVelocity(tr, tp, local);
-        s.x = p.x;
-        s.y = p.y;
-        s.v = norm(v);
-        if (o.kind == AgentKind::DifferentialDrive) {
-          s.theta = s.v > 0.0 ? unwrapNear(std::atan2(v.y, v.x), theta_prev) : theta_prev;
-          // Heading rate by a central difference of the direction of motion.
-          const double ta = std::max(tp - fd, 0.0), tb = std::min(tp + fd, tr.duration());
-          const Vec2 va = pointVelocity(tr, ta, local), vb = pointVelocity(tr, tb, local);
-          s.omega = tb > ta ? wrapAngle(std::atan2(vb.y, vb.x) - std::atan2(va.y, va.x)) / (tb - ta) : 0.0;
-        } else {
-          s.theta = unwrapNear(po.theta + facing_offset, theta_prev);
-          s.omega = tr.velocity(tp).omega;
-        }
+        s = pushSample(tr, o.kind, refs.push_start, local, facing_offset, t, {}, theta_prev);
       }
       theta_prev = s.theta;
       ar.samples.push_back(s);
@@ -151,6 +173,19 @@ References makeReferences(const Trajectory& tr, const Configuration& cfg, const 
 
 Pose2 objectPoseAt(const Trajectory& trajectory, const References& references, double t) {
   return trajectory.pose(std::max(0.0, t - references.push_start));
+}
+
+Vec2 agentOffset(const Trajectory& trajectory, const AgentReference& agent) {
+  const Pose2 p0 = trajectory.pose(0.0);
+  return rotate(Vec2{agent.contact.x - p0.x, agent.contact.y - p0.y}, -p0.theta);
+}
+
+ReferenceSample correctedPushSample(const Trajectory& trajectory, const References& references,
+                                    const AgentReference& agent, Vec2 offset, double t,
+                                    const PoseCorrection& correction, double theta_near) {
+  const double facing_offset = wrapAngle(agent.contact.theta - trajectory.pose(0.0).theta);
+  const double tc = std::clamp(t, references.push_start, references.push_end);
+  return pushSample(trajectory, references.kind, references.push_start, offset, facing_offset, tc, correction, theta_near);
 }
 
 }  // namespace pushgrasp::planner

@@ -453,3 +453,25 @@ TEST_CASE("wire formats convert to the core's exactly; parameters map field by f
   in.q_heading_q16 = 0x80000000U;  // above Q16's range
   REQUIRE_FALSE(core::toControllerParams(in, out));
 }
+
+TEST_CASE("the reported tracking error resolves sub-millimetre errors (against hypot in double)") {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> exponent(-5.0, -0.1);
+  std::uniform_real_distribution<double> sign(-1.0, 1.0);
+  double worst = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    const double dx = std::copysign(std::pow(10.0, exponent(rng)), sign(rng));
+    const double dy = std::copysign(std::pow(10.0, exponent(rng)), sign(rng));
+    const core::Real rx = core::Real::fromRaw(static_cast<std::int32_t>(std::lround(dx * 1048576.0)));
+    const core::Real ry = core::Real::fromRaw(static_cast<std::int32_t>(std::lround(dy * 1048576.0)));
+    const double exact = std::hypot(static_cast<double>(rx.raw()), static_cast<double>(ry.raw())) / 1048576.0;
+    const double got = static_cast<double>(core::errorDistance(rx, ry).raw()) / 1048576.0;
+    worst = std::max(worst, std::abs(got - exact));
+  }
+  CHECK(worst <= 1.0 / 1048576.0 + 1.0 / 16384.0);
+  // 0.5 mm in x alone: squaring in Q20 would have reported 0.
+  const core::Real half_mm = core::Real::fromRaw(524);  // 0.4997 mm
+  CHECK(static_cast<double>(core::errorDistance(half_mm, core::Real{}).raw()) / 1048576.0 ==
+        Approx(524.0 / 1048576.0).margin(1.0 / 16384.0));
+  CHECK(core::errorDistance(core::Real{}, core::Real{}).raw() == 0);
+}

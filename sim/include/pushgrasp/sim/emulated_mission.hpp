@@ -18,6 +18,7 @@
 #include "pushgrasp/planner/scenario.hpp"
 #include "pushgrasp/proto/messages.hpp"
 #include "pushgrasp/sim/emulated_robot.hpp"
+#include "pushgrasp/sim/object_feedback.hpp"
 
 namespace pushgrasp::sim {
 
@@ -62,6 +63,10 @@ struct SuperviseOptions {
   std::uint64_t end_margin_us = 5'000'000;        ///< beyond the reference's duration
   double pose_tolerance = 0.002;                  ///< m, confirmed start pose
   std::uint64_t silence_timeout_us = 1'000'000;   ///< a robot silent this long after its stop request: failure
+  /// Optional object feedback: applied every round while the team runs (the fleet must have
+  /// max_ahead_points set); the caller feeds it poses (idle / on_round). Its events join
+  /// MissionOutcome::events.
+  ObjectFeedback* object_feedback = nullptr;
 };
 
 /// Per-robot telemetry summary over the run (the robot's own estimates).
@@ -103,6 +108,17 @@ MissionOutcome superviseMission(link::Fleet& fleet, const Mission& mission, cons
 // ---------------------------------------------------------------------------------------------
 // Emulated runs
 
+/// The emulator's stand-in for motion capture: the object's true pose sampled at a rate, with
+/// Gaussian noise (seeded) and a delivery latency; it may fail (stop sending) during the push.
+struct PoseSensorOptions {
+  double rate_hz = 50.0;
+  double latency = 0.01;          ///< s between capture and delivery to the host
+  double position_noise = 0.0005; ///< m, standard deviation per axis
+  double angle_noise = 0.002;     ///< rad
+  std::uint64_t seed = 1;
+  double fails_at = -1.0;         ///< s after the start: no more poses (negative: never)
+};
+
 struct EmulatedMissionOptions {
   EmulatorDef emulator;                ///< world and bus settings; object and robots are filled in
   link::FleetConfig fleet{};
@@ -119,6 +135,10 @@ struct EmulatedMissionOptions {
   std::optional<std::size_t> silent_robot;
   double silence_at = 0.0;
   bool record_trace = true;
+  /// Object feedback from the emulator's world through `pose_sensor` (nullopt: none). Sets
+  /// fleet.max_ahead_points to requiredAheadPoints() if it is 0.
+  std::optional<ObjectFeedbackOptions> object_feedback;
+  PoseSensorOptions pose_sensor{};
 };
 
 struct RobotOutcome {
@@ -155,7 +175,10 @@ struct EmulatedMissionResult {
   std::vector<double> trace_time;
   std::vector<EmulatorSample> trace;
   std::vector<Pose2> object_reference;  ///< per trace row
-  std::vector<std::vector<Eigen::Vector2d>> robot_reference;  ///< per trace row, per robot
+  std::vector<std::vector<Eigen::Vector2d>> robot_reference;  ///< per trace row, per robot (as streamed)
+  std::optional<ObjectFeedbackSummary> feedback;  ///< with object feedback
+  /// With object feedback: the correction streamed for each trace row's reference time.
+  std::vector<planner::PoseCorrection> trace_correction;
 };
 
 /// The emulator of a plan's mission: options.emulator with the plan's object at its initial

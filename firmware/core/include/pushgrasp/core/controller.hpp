@@ -57,6 +57,11 @@ struct ControllerStatus {
   WheelSpeeds command{};
 };
 
+/// √(dx² + dy²) of a position error (|dx|, |dy| ≤ 1 m), computed in Q28 so that errors down to
+/// ≈ 0.1 mm are resolved (squaring in Q20 would lose everything below ≈ 1 mm); ≤ 1 ulp of Q20
+/// plus 2⁻¹⁴ m from the exact value.
+Real errorDistance(Real dx, Real dy);
+
 class Controller {
  public:
   /// buffer and mpc_stages are the caller's storage (capacities); horizon_scratch holds one

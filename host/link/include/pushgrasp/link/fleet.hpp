@@ -41,8 +41,8 @@ struct FleetConfig {
   std::uint32_t robot_timeout_us = 1'000'000;     ///< robot silent this long: failed
   std::uint32_t start_lead_time_us = 200'000;     ///< start time = now + lead time
   std::uint16_t prefill_points = 64;              ///< buffered points per robot before start
-  /// Stream at most this many points ahead of the point a robot reports executing (0: as far
-  /// as its buffer allows). Small values keep unsent points open to updateReference() (e.g.
+  /// Stream at most this many points ahead of the point a robot executes (its last report,
+  /// or the bus clock since the start if that is later; 0: as far as its buffer allows). Small values keep unsent points open to updateReference() (e.g.
   /// object feedback) at the price of less slack against losses.
   std::uint16_t max_ahead_points = 0;
   bool estop_on_fault = true;                     ///< a failed robot e-stops every robot
@@ -163,6 +163,7 @@ class Fleet {
   std::vector<std::uint8_t> nodes() const;
   std::uint64_t startTimeUs() const { return start_time_us_; }
   std::uint64_t now() const { return clock_(); }
+  const FleetConfig& config() const { return config_; }
   /// Human-readable summary: one line per robot (phase, failure, counters).
   std::string report() const;
   MessageChannel& channel() { return channel_; }

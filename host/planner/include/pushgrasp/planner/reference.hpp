@@ -67,4 +67,28 @@ References makeReferences(const Trajectory& trajectory, const Configuration& con
 /// The object's pose at reference time t (before push_start: the initial pose).
 Pose2 objectPoseAt(const Trajectory& trajectory, const References& references, double t);
 
+/// A correction of the object's commanded pose during the push (object feedback): the agents
+/// are placed as if the object were at (x + dx, y + dy, θ + dtheta) of its trajectory's pose;
+/// the rates are the correction's time derivatives (they enter the agents' velocities).
+struct PoseCorrection {
+  double dx = 0.0;           ///< [m], world frame
+  double dy = 0.0;           ///< [m]
+  double dtheta = 0.0;       ///< [rad], about the object's centre
+  double dx_rate = 0.0;      ///< [m/s]
+  double dy_rate = 0.0;      ///< [m/s]
+  double dtheta_rate = 0.0;  ///< [rad/s]
+};
+
+/// An agent's centre in the object frame, recovered from its contact pose (the agent touches
+/// the object at its initial pose at push_start).
+Vec2 agentOffset(const Trajectory& trajectory, const AgentReference& agent);
+
+/// The agent's reference sample at reference time t in [push_start, push_end], its centre at
+/// `offset` in the frame of the object's commanded pose (trajectory pose + correction). For
+/// differential drive θ is the direction of motion, unwrapped near `theta_near` (the previous
+/// sample's θ). With a zero correction this is exactly makeReferences()' sample at t.
+ReferenceSample correctedPushSample(const Trajectory& trajectory, const References& references,
+                                    const AgentReference& agent, Vec2 offset, double t,
+                                    const PoseCorrection& correction, double theta_near);
+
 }  // namespace pushgrasp::planner

@@ -1,0 +1,245 @@
+#include "pushgrasp/sim/object_feedback.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "pushgrasp/sim/emulated_mission.hpp"
+
+namespace pushgrasp::sim {
+namespace {
+
+std::string num(double v, int precision = 3) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(precision);
+  s << v;
+  return s.str();
+}
+
+void requireRange(double value, double lo, double hi, const char* field) {
+  if (!std::isfinite(value) || value < lo || value > hi) {
+    std::ostringstream s;
+    s << "object feedback: " << field << " = " << value << " is outside [" << lo << ", " << hi << "]";
+    throw std::invalid_argument(s.str());
+  }
+}
+
+// Scales (x, y) down to length at most `limit`.
+void clampNorm(double& x, double& y, double limit) {
+  const double n = std::hypot(x, y);
+  if (n > limit && n > 0.0) {
+    x *= limit / n;
+    y *= limit / n;
+  }
+}
+
+}  // namespace
+
+void ObjectFeedbackOptions::validate() const {
+  requireRange(position_gain, 0.0, 10.0, "position_gain");
+  requireRange(position_integral, 0.0, 10.0, "position_integral");
+  requireRange(angle_gain, 0.0, 10.0, "angle_gain");
+  requireRange(angle_integral, 0.0, 10.0, "angle_integral");
+  requireRange(max_offset, 0.0, 0.5, "max_offset");
+  requireRange(max_angle, 0.0, 1.5, "max_angle");
+  requireRange(max_rate, 1e-4, 0.5, "max_rate");
+  requireRange(max_angle_rate, 1e-4, 5.0, "max_angle_rate");
+  requireRange(gate, 1e-3, 10.0, "gate");
+  requireRange(gate_angle, 1e-3, 3.2, "gate_angle");
+  requireRange(timeout, 0.01, 60.0, "timeout");
+  requireRange(saturation_error, 1e-4, 1.0, "saturation_error");
+  requireRange(relax_rate, 0.0, 100.0, "relax_rate");
+}
+
+std::uint16_t requiredAheadPoints(const Mission& mission) {
+  if (mission.robots.empty()) throw std::invalid_argument("object feedback: the mission has no robots");
+  std::uint32_t most = 0;
+  for (const RobotMission& r : mission.robots) {
+    const proto::Parameters& p = r.parameters;
+    const std::uint32_t period = std::max<std::uint32_t>(1U, p.reference_period_us);
+    const std::uint32_t horizon_us = static_cast<std::uint32_t>(p.horizon) * p.controller_period_us;
+    most = std::max(most, (horizon_us + period - 1U) / period + 16U);
+  }
+  return static_cast<std::uint16_t>(std::min<std::uint32_t>(most, 65535U));
+}
+
+ObjectFeedback::ObjectFeedback(const planner::Plan& plan, const Mission& mission, ObjectFeedbackOptions options)
+    : plan_(plan), options_(options) {
+  options_.validate();
+  const planner::References& refs = plan.references;
+  if (refs.agents.empty()) throw std::invalid_argument("object feedback: the plan has no references");
+  if (mission.robots.size() != refs.agents.size())
+    throw std::invalid_argument("object feedback: the mission has " + std::to_string(mission.robots.size()) +
+                                " robots, the plan " + std::to_string(refs.agents.size()));
+  for (std::size_t i = 0; i < refs.agents.size(); ++i) {
+    if (mission.robots[i].reference.size() != refs.agents[i].samples.size())
+      throw std::invalid_argument("object feedback: robot " + std::to_string(i) +
+                                  "'s reference does not have the plan's length");
+    nodes_.push_back(mission.robots[i].node);
+    offsets_.push_back(planner::agentOffset(plan.scenario.trajectory, refs.agents[i]));
+    points_ = std::max(points_, refs.agents[i].samples.size());
+  }
+  push_first_ = static_cast<std::size_t>(std::ceil(refs.push_start / refs.dt - 1e-9));
+  schedule_.assign(points_, Delta{});
+}
+
+void ObjectFeedback::event(double t, const std::string& what) {
+  if (on_event) on_event(t, what);
+}
+
+void ObjectFeedback::observe(double t, const Pose2& pose) {
+  ++summary_.poses;
+  const planner::References& refs = plan_.references;
+  if (!(t > refs.push_start) || t > refs.push_end) {
+    ++summary_.outside_push;
+    return;
+  }
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta) || (have_pose_ && t < last_t_)) {
+    ++summary_.rejected;
+    return;
+  }
+  const planner::Pose2 ref = planner::objectPoseAt(plan_.scenario.trajectory, refs, t);
+  const double ex = ref.x - pose.x, ey = ref.y - pose.y;
+  const double etheta = planner::wrapAngle(ref.theta - pose.theta);
+  const double e = std::hypot(ex, ey);
+  if (e > options_.gate || std::abs(etheta) > options_.gate_angle) {
+    ++summary_.rejected;
+    if (!rejecting_)
+      event(t, "object pose rejected: " + num(e) + " m / " + num(etheta) + " rad from its reference (gate " +
+                   num(options_.gate) + " m / " + num(options_.gate_angle) + " rad)");
+    rejecting_ = true;
+    return;
+  }
+  rejecting_ = false;
+  const double dt = have_pose_ ? std::clamp(t - last_t_, 0.0, options_.timeout) : 0.0;
+  if (saturated_) {
+    const double keep = std::exp(-options_.relax_rate * dt);
+    ix_ *= keep;
+    iy_ *= keep;
+    itheta_ *= keep;
+  } else {
+    ix_ += ex * dt;
+    iy_ += ey * dt;
+    itheta_ += etheta * dt;
+  }
+  if (options_.position_integral > 0.0) clampNorm(ix_, iy_, options_.max_offset / options_.position_integral);
+  if (options_.angle_integral > 0.0) {
+    const double limit = options_.max_angle / options_.angle_integral;
+    itheta_ = std::clamp(itheta_, -limit, limit);
+  }
+  ex_ = ex;
+  ey_ = ey;
+  etheta_ = etheta;
+  if (lost_) {
+    lost_ = false;
+    event(t, "object feedback resumed");
+  }
+  have_pose_ = true;
+  last_t_ = t;
+  dirty_ = true;
+  ++summary_.used;
+  summary_.max_error = std::max(summary_.max_error, e);
+}
+
+ObjectFeedback::Delta ObjectFeedback::target() const {
+  Delta d;
+  d.dx = options_.position_gain * ex_ + options_.position_integral * ix_;
+  d.dy = options_.position_gain * ey_ + options_.position_integral * iy_;
+  clampNorm(d.dx, d.dy, options_.max_offset);
+  d.dtheta = std::clamp(options_.angle_gain * etheta_ + options_.angle_integral * itheta_, -options_.max_angle,
+                        options_.max_angle);
+  return d;
+}
+
+planner::PoseCorrection ObjectFeedback::correctionAt(std::size_t k) const {
+  planner::PoseCorrection c;
+  if (computed_end_ == 0) return c;
+  // Beyond what was computed the schedule holds its last value.
+  const std::size_t last = computed_end_ - 1;
+  k = std::min(k, last);
+  const Delta& d = schedule_[k];
+  c.dx = d.dx;
+  c.dy = d.dy;
+  c.dtheta = d.dtheta;
+  const std::size_t a = k > 0 ? k - 1 : k;
+  const std::size_t b = std::min(k + 1, last);
+  if (b > a) {
+    const double span = static_cast<double>(b - a) * plan_.references.dt;
+    c.dx_rate = (schedule_[b].dx - schedule_[a].dx) / span;
+    c.dy_rate = (schedule_[b].dy - schedule_[a].dy) / span;
+    c.dtheta_rate = (schedule_[b].dtheta - schedule_[a].dtheta) / span;
+  }
+  return c;
+}
+
+void ObjectFeedback::apply(link::Fleet& fleet, double t) {
+  const std::uint16_t ahead = fleet.config().max_ahead_points;
+  if (ahead == 0)
+    throw std::logic_error("object feedback: FleetConfig::max_ahead_points is 0 (the whole reference may be sent "
+                           "at once); set it, e.g. to requiredAheadPoints()");
+  const planner::References& refs = plan_.references;
+  if (t > refs.push_start + options_.timeout && t <= refs.push_end && !lost_) {
+    const double last = have_pose_ ? last_t_ : refs.push_start;
+    if (t - last > options_.timeout) {
+      lost_ = true;
+      ++summary_.losses;
+      event(t, "object feedback lost: no pose for " + num(t - last) + " s, holding the correction");
+    }
+  }
+  // Anti-windup from the robots' own reports: is any running robot behind its reference?
+  std::string lagging;
+  for (const std::uint8_t node : nodes_) {
+    const auto& st = fleet.robot(node).last_status;
+    if (st && st->state == proto::RobotState::running &&
+        static_cast<double>(st->tracking_error_m_q16) / 65536.0 > options_.saturation_error && lagging.empty())
+      lagging = "robot " + std::to_string(node) + " lags its reference by " +
+                num(static_cast<double>(st->tracking_error_m_q16) / 65536.0) + " m";
+  }
+  if (!lagging.empty() && !saturated_) {
+    ++summary_.saturations;
+    event(t, lagging + (options_.relax_rate > 0.0 ? ": relaxing" : ": holding") + " the correction (anti-windup)");
+  }
+  saturated_ = !lagging.empty();
+  std::size_t committed = committed_;
+  for (const std::uint8_t node : nodes_) committed = std::max<std::size_t>(committed, fleet.firstUnsentIndex(node));
+  committed_ = std::min(committed, points_);
+  const std::size_t window = static_cast<std::size_t>(ahead) + 32U;
+  if (!dirty_ && committed_ + ahead <= computed_end_) return;
+
+  // The schedule from the first index no robot holds: towards the target, rate limited.
+  const std::size_t begin = std::max(committed_, push_first_);
+  const std::size_t end = std::min(points_, begin + window);
+  const Delta goal = target();
+  const double step_p = options_.max_rate * refs.dt, step_a = options_.max_angle_rate * refs.dt;
+  for (std::size_t k = begin; k < end; ++k) {
+    const Delta prev = k > 0 ? schedule_[k - 1] : Delta{};
+    double sx = goal.dx - prev.dx, sy = goal.dy - prev.dy;
+    clampNorm(sx, sy, step_p);
+    schedule_[k] = {prev.dx + sx, prev.dy + sy, prev.dtheta + std::clamp(goal.dtheta - prev.dtheta, -step_a, step_a)};
+  }
+  computed_end_ = end;
+  dirty_ = false;
+
+  std::vector<proto::ReferencePoint> points;
+  for (std::size_t i = 0; i < nodes_.size(); ++i) {
+    const planner::AgentReference& agent = refs.agents[i];
+    const std::size_t from = std::max<std::size_t>(fleet.firstUnsentIndex(nodes_[i]), push_first_);
+    const std::size_t to = std::min(end, agent.samples.size());
+    if (from >= to) continue;
+    points.clear();
+    for (std::size_t k = from; k < to; ++k) {
+      const planner::PoseCorrection c = correctionAt(k);
+      const planner::ReferenceSample s = planner::correctedPushSample(
+          plan_.scenario.trajectory, refs, agent, offsets_[i], agent.samples[k].t, c, agent.samples[k].theta);
+      points.push_back(toWirePoint(s, "object feedback, robot " + std::to_string(nodes_[i]) + " point " + std::to_string(k)));
+      summary_.max_offset = std::max(summary_.max_offset, std::hypot(c.dx, c.dy));
+      summary_.max_angle = std::max(summary_.max_angle, std::abs(c.dtheta));
+    }
+    if (fleet.updateReference(nodes_[i], static_cast<std::uint32_t>(from), points))
+      summary_.points_rewritten += points.size();
+  }
+}
+
+}  // namespace pushgrasp::sim
