@@ -2,6 +2,7 @@
 // end to end — host Fleet streaming over the emulated CAN bus, three firmware cores (LTV-MPC,
 // N = 20, 20 iterations, 50 Hz), Box2D at 200 Hz. Counter real_time_factor = simulated
 // seconds per CPU second of the one thread (target ≥ 200×); the wall time is the Time column.
+// object_feedback:1 adds the emulated motion capture and the host's reference corrections.
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -26,11 +27,14 @@ const planner::Plan& casePlan() {
   return plan;
 }
 
+// Argument 1: with object feedback (emulated motion capture at 50 Hz, references corrected
+// while streaming).
 void BM_EmulatedCaseStudy(benchmark::State& state) {
   const planner::Plan& plan = casePlan();
   sim::EmulatedMissionOptions o;
   o.record_trace = false;
   o.emulator.bus_name.clear();
+  if (state.range(0) != 0) o.object_feedback = sim::ObjectFeedbackOptions{};
   double simulated = 0.0;
   bool success = true;
   for (auto _ : state) {
@@ -43,7 +47,7 @@ void BM_EmulatedCaseStudy(benchmark::State& state) {
   state.counters["simulated_s"] = simulated / static_cast<double>(state.iterations());
   state.counters["success"] = success ? 1.0 : 0.0;
 }
-BENCHMARK(BM_EmulatedCaseStudy)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EmulatedCaseStudy)->ArgName("object_feedback")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -243,8 +243,18 @@ MissionOutcome superviseMission(link::Fleet& fleet, const Mission& mission, cons
         }
         break;
       case Phase::running: {
-        if (opt.object_feedback)
-          opt.object_feedback->apply(fleet, (static_cast<double>(now) - static_cast<double>(out.start_time_us)) * 1e-6);
+        if (opt.object_feedback) {
+          try {
+            opt.object_feedback->apply(fleet, (static_cast<double>(now) - static_cast<double>(out.start_time_us)) * 1e-6);
+          } catch (const std::exception& e) {  // a corrected point the wire cannot carry: stop safely
+            out.failure = std::string("object feedback: ") + e.what();
+            out.emergency_stopped = true;
+            fleet.requestEmergencyStop(2);
+            phase = Phase::estopping;
+            estop_deadline = now + 1'000'000;
+            break;
+          }
+        }
         bool all_buffered = true;
         for (const RobotMission& r : mission.robots)
           all_buffered = all_buffered && fleet.robot(r.node).acked_points >= r.reference.size();
@@ -420,7 +430,7 @@ EmulatedMissionResult runEmulatedMission(const planner::Plan& plan, const Emulat
         next_capture_us = std::max(next_capture_us + sensorPeriodUs, now_us);
       }
       while (!captures.empty() && captures.front().deliver_us <= now_us) {
-        feedback->observe(captures.front().t, captures.front().pose);
+        feedback->observe(captures.front().t, captures.front().pose, options.pose_sensor.latency);
         captures.pop_front();
       }
     }

@@ -46,6 +46,8 @@ void ObjectFeedbackOptions::validate() const {
   requireRange(max_angle, 0.0, 1.5, "max_angle");
   requireRange(max_rate, 1e-4, 0.5, "max_rate");
   requireRange(max_angle_rate, 1e-4, 5.0, "max_angle_rate");
+  requireRange(max_accel, 1e-4, 5.0, "max_accel");
+  requireRange(max_angle_accel, 1e-4, 50.0, "max_angle_accel");
   requireRange(gate, 1e-3, 10.0, "gate");
   requireRange(gate_angle, 1e-3, 3.2, "gate_angle");
   requireRange(timeout, 0.01, 60.0, "timeout");
@@ -59,8 +61,9 @@ std::uint16_t requiredAheadPoints(const Mission& mission) {
   for (const RobotMission& r : mission.robots) {
     const proto::Parameters& p = r.parameters;
     const std::uint32_t period = std::max<std::uint32_t>(1U, p.reference_period_us);
-    const std::uint32_t horizon_us = static_cast<std::uint32_t>(p.horizon) * p.controller_period_us;
-    most = std::max(most, (horizon_us + period - 1U) / period + 16U);
+    // The horizon plus 320 ms of slack (chunk, acknowledgement and retransmission latency).
+    const std::uint32_t horizon_us = static_cast<std::uint32_t>(p.horizon) * p.controller_period_us + 320'000U;
+    most = std::max(most, (horizon_us + period - 1U) / period);
   }
   return static_cast<std::uint16_t>(std::min<std::uint32_t>(most, 65535U));
 }
@@ -81,6 +84,17 @@ ObjectFeedback::ObjectFeedback(const planner::Plan& plan, const Mission& mission
     offsets_.push_back(planner::agentOffset(plan.scenario.trajectory, refs.agents[i]));
     points_ = std::max(points_, refs.agents[i].samples.size());
   }
+  // Worst case on the wire: the fastest planned push speed plus the correction's own speed.
+  double fastest = 0.0, farthest = 0.0;
+  for (std::size_t i = 0; i < refs.agents.size(); ++i) {
+    for (const planner::ReferenceSample& sample : refs.agents[i].samples) fastest = std::max(fastest, sample.v);
+    farthest = std::max(farthest, std::hypot(offsets_[i].x, offsets_[i].y));
+  }
+  const double worst = fastest + std::sqrt(2.0) * options_.max_rate + options_.max_angle_rate * farthest;
+  if (worst >= 0.95)
+    throw std::invalid_argument("object feedback: planned speed " + num(fastest) + " m/s + max_rate + max_angle_rate × " +
+                                num(farthest) + " m = " + num(worst) +
+                                " m/s leaves the wire's 1 m/s; lower max_rate / max_angle_rate");
   push_first_ = static_cast<std::size_t>(std::ceil(refs.push_start / refs.dt - 1e-9));
   schedule_.assign(points_, Delta{});
 }
@@ -89,7 +103,7 @@ void ObjectFeedback::event(double t, const std::string& what) {
   if (on_event) on_event(t, what);
 }
 
-void ObjectFeedback::observe(double t, const Pose2& pose) {
+void ObjectFeedback::observe(double t, const Pose2& pose, double age) {
   ++summary_.poses;
   const planner::References& refs = plan_.references;
   if (!(t > refs.push_start) || t > refs.push_end) {
@@ -98,6 +112,12 @@ void ObjectFeedback::observe(double t, const Pose2& pose) {
   }
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta) || (have_pose_ && t < last_t_)) {
     ++summary_.rejected;
+    return;
+  }
+  if (!(age <= options_.timeout)) {
+    ++summary_.rejected;
+    if (!rejecting_) event(t, "object pose rejected: " + num(age) + " s old (stale beyond " + num(options_.timeout) + " s)");
+    rejecting_ = true;
     return;
   }
   const planner::Pose2 ref = planner::objectPoseAt(plan_.scenario.trajectory, refs, t);
@@ -163,6 +183,10 @@ planner::PoseCorrection ObjectFeedback::correctionAt(std::size_t k) const {
   c.dx = d.dx;
   c.dy = d.dy;
   c.dtheta = d.dtheta;
+  // Central difference (the rate at the point; a backward one lags it by half a period and
+  // measurably worsens the push). The first unsent point's rate looks at the point after it,
+  // which a later rebuild may move by at most 2 · max_accel · dt² — the only way robots whose
+  // streams lag each other can differ: in that point's speed, by ≤ 2 · max_accel · dt.
   const std::size_t a = k > 0 ? k - 1 : k;
   const std::size_t b = std::min(k + 1, last);
   if (b > a) {
@@ -205,38 +229,61 @@ void ObjectFeedback::apply(link::Fleet& fleet, double t) {
   std::size_t committed = committed_;
   for (const std::uint8_t node : nodes_) committed = std::max<std::size_t>(committed, fleet.firstUnsentIndex(node));
   committed_ = std::min(committed, points_);
+  // Statistics over the points that some robot holds (final: never rewritten).
+  for (; stats_upto_ < committed_; ++stats_upto_) {
+    const Delta& d = schedule_[stats_upto_];
+    summary_.max_offset = std::max(summary_.max_offset, std::hypot(d.dx, d.dy));
+    summary_.max_angle = std::max(summary_.max_angle, std::abs(d.dtheta));
+  }
   const std::size_t window = static_cast<std::size_t>(ahead) + 32U;
-  if (!dirty_ && committed_ + ahead <= computed_end_) return;
+  if (!dirty_ && (committed_ + ahead <= computed_end_ || computed_end_ == points_)) return;
 
-  // The schedule from the first index no robot holds: towards the target, rate limited.
+  // The schedule from the first index no robot holds: towards the target with bounded rate
+  // and acceleration, braking before it.
   const std::size_t begin = std::max(committed_, push_first_);
   const std::size_t end = std::min(points_, begin + window);
   const Delta goal = target();
-  const double step_p = options_.max_rate * refs.dt, step_a = options_.max_angle_rate * refs.dt;
+  const double dt = refs.dt;
+  const auto axis = [dt](double prev2, double prev, double goal_value, double vmax, double amax) {
+    const double v_prev = (prev - prev2) / dt;
+    const double remaining = goal_value - prev;
+    const double v_want = std::copysign(std::min(vmax, std::sqrt(2.0 * amax * std::abs(remaining))), remaining);
+    const double v_reach = remaining / dt;  // do not step past the goal
+    double v = std::clamp(v_want, v_prev - amax * dt, v_prev + amax * dt);
+    v = remaining >= 0.0 ? std::min(v, v_reach) : std::max(v, v_reach);
+    return prev + std::clamp(v, -vmax, vmax) * dt;
+  };
+  // Per axis in x and y: |Δ rate| ≤ √2 · max_rate overall, documented as a per-axis bound.
   for (std::size_t k = begin; k < end; ++k) {
-    const Delta prev = k > 0 ? schedule_[k - 1] : Delta{};
-    double sx = goal.dx - prev.dx, sy = goal.dy - prev.dy;
-    clampNorm(sx, sy, step_p);
-    schedule_[k] = {prev.dx + sx, prev.dy + sy, prev.dtheta + std::clamp(goal.dtheta - prev.dtheta, -step_a, step_a)};
+    const Delta p1 = k >= 1 ? scheduleAt(k - 1) : Delta{};
+    const Delta p2 = k >= 2 ? scheduleAt(k - 2) : Delta{};
+    schedule_[k] = {axis(p2.dx, p1.dx, goal.dx, options_.max_rate, options_.max_accel),
+                    axis(p2.dy, p1.dy, goal.dy, options_.max_rate, options_.max_accel),
+                    axis(p2.dtheta, p1.dtheta, goal.dtheta, options_.max_angle_rate, options_.max_angle_accel)};
   }
-  computed_end_ = end;
+  computed_end_ = std::max(computed_end_, end);
   dirty_ = false;
 
-  std::vector<proto::ReferencePoint> points;
+  // Every robot's new points first, then the updates: no robot gets a partial correction.
+  std::vector<std::pair<std::size_t, std::vector<proto::ReferencePoint>>> updates;
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const planner::AgentReference& agent = refs.agents[i];
     const std::size_t from = std::max<std::size_t>(fleet.firstUnsentIndex(nodes_[i]), push_first_);
     const std::size_t to = std::min(end, agent.samples.size());
     if (from >= to) continue;
-    points.clear();
+    std::vector<proto::ReferencePoint> points;
+    points.reserve(to - from);
+    const std::string where = "object feedback, robot " + std::to_string(nodes_[i]);
     for (std::size_t k = from; k < to; ++k) {
       const planner::PoseCorrection c = correctionAt(k);
       const planner::ReferenceSample s = planner::correctedPushSample(
           plan_.scenario.trajectory, refs, agent, offsets_[i], agent.samples[k].t, c, agent.samples[k].theta);
-      points.push_back(toWirePoint(s, "object feedback, robot " + std::to_string(nodes_[i]) + " point " + std::to_string(k)));
-      summary_.max_offset = std::max(summary_.max_offset, std::hypot(c.dx, c.dy));
-      summary_.max_angle = std::max(summary_.max_angle, std::abs(c.dtheta));
+      points.push_back(toWirePoint(s, where));
     }
+    updates.emplace_back(i, std::move(points));
+  }
+  for (auto& [i, points] : updates) {
+    const std::size_t from = std::max<std::size_t>(fleet.firstUnsentIndex(nodes_[i]), push_first_);
     if (fleet.updateReference(nodes_[i], static_cast<std::uint32_t>(from), points))
       summary_.points_rewritten += points.size();
   }

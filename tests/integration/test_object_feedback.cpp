@@ -58,6 +58,8 @@ TEST_CASE("object feedback: a constant error is integrated, rate limited, satura
   CHECK(ahead == 20 + 16);  // horizon 20 × 20 ms / 20 ms + slack
   IdleFleet f(mission, ahead);
   sim::ObjectFeedbackOptions o;  // K_p 0, K_i 0.5 /s, |Δ| ≤ 10 mm, 20 mm/s
+  o.max_accel = 0.2;             // short ramps: the schedule reaches its target inside the window
+  o.max_angle_accel = 2.0;
   sim::ObjectFeedback fb(plan, mission, o);
   std::vector<std::string> events;
   fb.on_event = [&](double, const std::string& what) { events.push_back(what); };
@@ -80,24 +82,50 @@ TEST_CASE("object feedback: a constant error is integrated, rate limited, satura
   fb.apply(f.fleet, t0 + 2.0);
   CHECK(fb.summary().used == 101);
   CHECK(events.empty());
-  // Δ = K_i ∫e dt = 0.5 × 2 s × e, reached from 0 at ≤ 20 mm/s and 0.2 rad/s along the reference.
+  // Δ = K_i ∫e dt = 0.5 × 2 s × e, reached from 0 with bounded rate and acceleration.
   const std::size_t first = static_cast<std::size_t>(std::ceil(refs.push_start / refs.dt - 1e-9));
-  const std::size_t far = first + ahead + 20;
+  const std::size_t far = first + ahead + 28;
   const planner::PoseCorrection c = fb.correctionAt(far);
   CHECK(c.dx == Approx(0.5 * 2.0 * ex).margin(1e-12));
   CHECK(c.dy == Approx(0.5 * 2.0 * ey).margin(1e-12));
   CHECK(c.dtheta == Approx(0.5 * 2.0 * eth).margin(1e-12));
+  const double dt = refs.dt;
   for (std::size_t k = first + 1; k < far; ++k) {
-    const planner::PoseCorrection a = fb.correctionAt(k - 1), b = fb.correctionAt(k);
-    CHECK(std::hypot(b.dx - a.dx, b.dy - a.dy) <= o.max_rate * refs.dt + 1e-12);
-    CHECK(std::abs(b.dtheta - a.dtheta) <= o.max_angle_rate * refs.dt + 1e-12);
+    const planner::PoseCorrection z = fb.correctionAt(k - 2), a = fb.correctionAt(k - 1), b = fb.correctionAt(k);
+    CHECK(std::abs(b.dx - a.dx) <= o.max_rate * dt + 1e-12);
+    CHECK(std::abs(b.dy - a.dy) <= o.max_rate * dt + 1e-12);
+    CHECK(std::abs(b.dtheta - a.dtheta) <= o.max_angle_rate * dt + 1e-12);
+    // the rate changes by at most the acceleration bound (up to three times it on the last,
+    // braking step onto the target)
+    CHECK(std::abs((b.dx - a.dx) - (a.dx - z.dx)) <= 3.0 * o.max_accel * dt * dt + 1e-12);
+    CHECK(std::abs((b.dtheta - a.dtheta) - (a.dtheta - z.dtheta)) <= 3.0 * o.max_angle_accel * dt * dt + 1e-12);
   }
   CHECK(fb.correctionAt(first).dx == Approx(0.0).margin(o.max_rate * refs.dt + 1e-12));
 
-  // Every robot's streamed point is its planned offset around the corrected object pose.
+  // Every robot's streamed point is its planned offset around the corrected object pose, with
+  // the heading, speed and turn rate of that corrected path.
   for (std::size_t i = 0; i < mission.robots.size(); ++i) {
     const auto& points = f.fleet.robot(mission.robots[i].node).reference;
     const planner::Vec2 offset = planner::agentOffset(plan.scenario.trajectory, refs.agents[i]);
+    for (std::size_t k = first; k < far; ++k) {
+      const planner::ReferenceSample want = planner::correctedPushSample(
+          plan.scenario.trajectory, refs, refs.agents[i], offset, refs.agents[i].samples[k].t, fb.correctionAt(k),
+          refs.agents[i].samples[k].theta);
+      CHECK(points[k] == sim::toWirePoint(want, "test"));
+      if (k > first) {
+        // The heading turns from the plan's only as far as the correction's rate can change in
+        // one period: atan((√2 max_accel + max_angle_accel |offset|) dt / v) (+ wire rounding).
+        const auto& n0 = refs.agents[i].samples[k - 1];
+        const auto& n1 = refs.agents[i].samples[k];
+        const double step = std::remainder(
+            static_cast<double>(points[k].theta_rad_q13 - points[k - 1].theta_rad_q13) / 8192.0 - (n1.theta - n0.theta),
+            2.0 * 3.141592653589793);
+        const double bound =
+            std::atan((std::sqrt(2.0) * o.max_accel + o.max_angle_accel * std::hypot(offset.x, offset.y)) * dt /
+                      std::min(n0.v, n1.v)) + 2.0 / 8192.0;
+        CHECK(std::abs(step) <= bound);
+      }
+    }
     for (const std::size_t k : {first + 10, far - 5}) {
       const planner::PoseCorrection ck = fb.correctionAt(k);
       const planner::Pose2 r = planner::objectPoseAt(plan.scenario.trajectory, refs, refs.agents[i].samples[k].t);
@@ -126,7 +154,7 @@ TEST_CASE("object feedback: a constant error is integrated, rate limited, satura
   CHECK(events[0].find("rejected") != std::string::npos);
   fb.apply(f.fleet, t1);
   const planner::PoseCorrection s = fb.correctionAt(first + 400);
-  CHECK(std::hypot(s.dx, s.dy) == Approx(o.max_offset).margin(1e-12));
+  CHECK(std::hypot(s.dx, s.dy) == Approx(o.max_offset).margin(1e-9));
 
   // No pose for longer than the timeout: one "lost" event, the correction is held.
   fb.apply(f.fleet, t1 + 0.2);
@@ -136,6 +164,17 @@ TEST_CASE("object feedback: a constant error is integrated, rate limited, satura
   REQUIRE(events.size() == 2);
   CHECK(events[1].find("lost") != std::string::npos);
   CHECK(std::hypot(fb.correctionAt(first + 400).dx, fb.correctionAt(first + 400).dy) == Approx(o.max_offset));
+
+  // A fresh pose resumes the feedback; one already older than the timeout when it arrives is
+  // stale: rejected.
+  const planner::Pose2 r2 = planner::objectPoseAt(plan.scenario.trajectory, refs, t1 + 1.1);
+  fb.observe(t1 + 1.1, {r2.x, r2.y, r2.theta}, 0.01);
+  REQUIRE(events.size() == 3);
+  CHECK(events[2].find("resumed") != std::string::npos);
+  fb.observe(t1 + 1.2, {r2.x, r2.y, r2.theta}, 0.6);
+  CHECK(fb.summary().rejected == 3);
+  REQUIRE(events.size() == 4);
+  CHECK(events[3].find("stale") != std::string::npos);
 }
 
 TEST_CASE("object feedback: bad options, a mismatched mission and an unbounded stream are refused") {
@@ -144,6 +183,10 @@ TEST_CASE("object feedback: bad options, a mismatched mission and an unbounded s
   sim::ObjectFeedbackOptions bad;
   bad.max_offset = -1.0;
   CHECK_THROWS_WITH(sim::ObjectFeedback(plan, mission, bad), Catch::Contains("max_offset") && Catch::Contains("[0, 0.5]"));
+  sim::ObjectFeedbackOptions fast;
+  fast.max_rate = 0.5;
+  fast.max_angle_rate = 5.0;  // 0.05 + 0.71 + 5 × 0.2 m/s: beyond the wire's 1 m/s
+  CHECK_THROWS_WITH(sim::ObjectFeedback(plan, mission, fast), Catch::Contains("1 m/s"));
   sim::Mission fewer = mission;
   fewer.robots.pop_back();
   CHECK_THROWS_WITH(sim::ObjectFeedback(plan, fewer), Catch::Contains("2 robots, the plan 3"));

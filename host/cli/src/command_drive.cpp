@@ -131,11 +131,11 @@ int runDrive(const DriveOptions& o) {
   link::installInterruptHandler();
   const bool tty = !o.quiet && isatty(STDOUT_FILENO) != 0;
   sim::SuperviseOptions so;
+  std::uint64_t next_pose_us = 0;  // outlives the hooks (they run inside superviseMission)
   if (emulator) {
     sim::Emulator* emu = emulator.get();
     const bool world_poses = feedback && o.object_pose == "sim";
-    std::uint64_t next_pose_us = 0;
-    so.idle = [&, emu, world_poses]() mutable {
+    so.idle = [&, emu, world_poses] {
       emu->step();
       // The emulator's world as the object's pose sensor, 50 Hz once the team has a start time.
       if (world_poses && fleet.startTimeUs() != 0 && emu->nowUs() >= next_pose_us) {
@@ -150,13 +150,21 @@ int runDrive(const DriveOptions& o) {
   auto last_print = std::chrono::steady_clock::now() - std::chrono::seconds(1);
   bool pose_input_closed = false;
   so.on_round = [&](const link::Fleet& f) {
-    if (pose_input) {
-      const std::optional<link::PoseFix> fix = pose_input->poll();
-      if (fix && f.startTimeUs() != 0) feedback->observe(referenceTime(fix->age_s), {fix->x, fix->y, fix->theta});
-      if (pose_input->closed() && !pose_input_closed) {
+    if (pose_input && !pose_input_closed) {
+      try {
+        const std::optional<link::PoseFix> fix = pose_input->poll();
+        if (fix && f.startTimeUs() != 0)
+          feedback->observe(referenceTime(fix->age_s), {fix->x, fix->y, fix->theta}, fix->age_s);
+        if (pose_input->closed()) {
+          pose_input_closed = true;
+          if (!o.quiet)
+            std::fprintf(stderr, "pushgrasp: drive: %s: end of input (object feedback holds its correction)\n",
+                         pose_input->describe().c_str());
+        }
+      } catch (const link::LinkError& e) {  // the pose source broke: stop reading, keep the robots going
         pose_input_closed = true;
-        if (!o.quiet) std::fprintf(stderr, "pushgrasp: drive: %s: end of input (object feedback holds its correction)\n",
-                                   pose_input->describe().c_str());
+        std::fprintf(stderr, "pushgrasp: drive: %s: %s (object feedback holds its correction)\n",
+                     pose_input->describe().c_str(), e.what());
       }
     }
     if (!tty) return;

@@ -15,13 +15,16 @@
 // (requiredAheadPoints(): the MPC horizon plus slack), so a correction reaches the robots about
 // that many reference periods later. One correction schedule Δ_k per reference index is shared
 // by all robots (the formation stays rigid even when one robot's stream lags another's); from
-// the first index some robot has not been sent yet it moves towards the law's target at most
-// max_rate / max_angle_rate per second, so the references stay smooth.
+// the first index no robot holds it moves towards the law's target with bounded rate and acceleration
+// (max_rate, max_accel; max_angle_rate, max_angle_accel), braking before it, so positions,
+// velocities and — for differential drive — headings stay continuous.
 //
 // BAD INPUT. A pose farther than gate / gate_angle from the reference is rejected as an outlier
-// (counted, an event); with no accepted pose for `timeout` during the push the correction is
-// held where it is (an event "lost", and "resumed" when poses come back). The robots' own
-// supervision is unchanged: feedback never stops the team, it only stops correcting.
+// (counted, an event), so is one already older than `timeout` when it arrives (stale); with no
+// accepted pose for `timeout` during the push the correction is held where it is (an event
+// "lost", and "resumed" when poses come back). Poses never stop the team; a corrected point
+// that the wire format cannot carry makes superviseMission() e-stop it (no robot gets a
+// partial update). Options whose worst-case speed leaves the wire range are refused up front.
 #pragma once
 
 #include <cstddef>
@@ -46,8 +49,10 @@ struct ObjectFeedbackOptions {
   double angle_integral = 0.5;      ///< K_i on the angle error [1/s]
   double max_offset = 0.01;         ///< |Δ position| saturation [m]
   double max_angle = 0.2;           ///< |Δθ| saturation [rad]
-  double max_rate = 0.02;           ///< how fast Δ position may change along the reference [m/s]
+  double max_rate = 0.02;           ///< how fast Δx and Δy may each change along the reference [m/s]
   double max_angle_rate = 0.2;      ///< how fast Δθ may change [rad/s]
+  double max_accel = 0.2;           ///< how fast that rate may change [m/s²]
+  double max_angle_accel = 2.0;     ///< [rad/s²]
   double gate = 0.15;               ///< a pose farther than this from the reference is an outlier [m]
   double gate_angle = 0.8;          ///< ... or turned farther than this [rad]
   double timeout = 0.5;             ///< no accepted pose this long during the push: hold Δ [s]
@@ -65,12 +70,12 @@ struct ObjectFeedbackSummary {
   std::uint64_t poses = 0;          ///< measurements observed
   std::uint64_t used = 0;           ///< accepted during the push
   std::uint64_t outside_push = 0;   ///< before the push or after its end (ignored)
-  std::uint64_t rejected = 0;       ///< beyond the gate
+  std::uint64_t rejected = 0;       ///< beyond the gate, not finite, out of order or stale
   std::uint64_t losses = 0;         ///< times the feedback was lost (timeout)
   std::uint64_t saturations = 0;    ///< times a robot lagged its reference (anti-windup engaged)
   std::uint64_t points_rewritten = 0;
-  double max_offset = 0.0;          ///< largest |Δ position| streamed [m]
-  double max_angle = 0.0;           ///< largest |Δθ| streamed [rad]
+  double max_offset = 0.0;          ///< largest |Δ position| sent to a robot [m]
+  double max_angle = 0.0;           ///< largest |Δθ| sent to a robot [rad]
   double max_error = 0.0;           ///< largest accepted position error [m]
 };
 
@@ -87,8 +92,9 @@ class ObjectFeedback {
   ObjectFeedback(const planner::Plan& plan, const Mission& mission, ObjectFeedbackOptions options = {});
 
   /// A measurement of the object's pose at reference time t (s since the team's start, the
-  /// measurement's own time, i.e. receipt time minus its age).
-  void observe(double t, const Pose2& pose);
+  /// measurement's own time, i.e. receipt time minus its age); `age` = how old it is now [s]
+  /// (older than options.timeout: rejected as stale).
+  void observe(double t, const Pose2& pose, double age = 0.0);
 
   /// Rewrites the robots' unsent reference points from the current correction. Call every
   /// supervision round while the team runs; `t` is the reference time now.
@@ -106,6 +112,7 @@ class ObjectFeedback {
   struct Delta {
     double dx = 0.0, dy = 0.0, dtheta = 0.0;
   };
+  Delta scheduleAt(std::size_t k) const { return k < schedule_.size() ? schedule_[k] : Delta{}; }
   void event(double t, const std::string& what);
   Delta target() const;
 
@@ -118,6 +125,7 @@ class ObjectFeedback {
   std::vector<Delta> schedule_;       ///< Δ per reference index
   std::size_t committed_ = 0;         ///< schedule_ below this may already be on a robot
   std::size_t computed_end_ = 0;      ///< schedule_ computed (and written) up to here
+  std::size_t stats_upto_ = 0;        ///< summary maxima taken over schedule_ below this
   bool dirty_ = false;                ///< a new target since the last apply
   // PI state
   double ex_ = 0.0, ey_ = 0.0, etheta_ = 0.0;   ///< latest accepted error
