@@ -97,6 +97,12 @@ ObjectFeedback::ObjectFeedback(const planner::Plan& plan, const Mission& mission
                                 " m/s leaves the wire's 1 m/s; lower max_rate / max_angle_rate");
   push_first_ = static_cast<std::size_t>(std::ceil(refs.push_start / refs.dt - 1e-9));
   schedule_.assign(points_, Delta{});
+  // The object's nominal motion at every push index (the same for every robot), once.
+  const std::vector<planner::ReferenceSample>& longest = std::max_element(
+      refs.agents.begin(), refs.agents.end(), [](const auto& a, const auto& b) { return a.samples.size() < b.samples.size(); })->samples;
+  for (std::size_t k = push_first_; k < points_; ++k)
+    instants_.push_back(planner::pushInstant(plan.scenario.trajectory, refs,
+                                             std::clamp(longest[k].t, refs.push_start, refs.push_end)));
 }
 
 void ObjectFeedback::event(double t, const std::string& what) {
@@ -276,8 +282,8 @@ void ObjectFeedback::apply(link::Fleet& fleet, double t) {
     const std::string where = "object feedback, robot " + std::to_string(nodes_[i]);
     for (std::size_t k = from; k < to; ++k) {
       const planner::PoseCorrection c = correctionAt(k);
-      const planner::ReferenceSample s = planner::correctedPushSample(
-          plan_.scenario.trajectory, refs, agent, offsets_[i], agent.samples[k].t, c, agent.samples[k].theta);
+      const planner::ReferenceSample s =
+          planner::correctedPushSample(instants_[k - push_first_], refs, agent, offsets_[i], c, agent.samples[k].theta);
       points.push_back(toWirePoint(s, where));
     }
     updates.emplace_back(i, std::move(points));

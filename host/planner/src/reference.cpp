@@ -25,13 +25,12 @@ PoseCorrection advanced(const PoseCorrection& c, double dt) {
 }
 
 // World velocity of a point fixed at `local` in the frame of the object's commanded pose
-// (trajectory pose at push time t, corrected by c).
-Vec2 pointVelocity(const Trajectory& tr, double t, Vec2 local, const PoseCorrection& c = {}) {
-  const Pose2 p = tr.pose(t);
-  const Twist2 v = tr.velocity(t);
+// (pose p moving with twist v, corrected by c).
+Vec2 pointVelocity(const Pose2& p, const Twist2& v, Vec2 local, const PoseCorrection& c = {}) {
   const Vec2 r = rotate(local, p.theta + c.dtheta);
   return Vec2{v.vx + c.dx_rate, v.vy + c.dy_rate} + (v.omega + c.dtheta_rate) * perp(r);
 }
+Vec2 pointVelocity(const Trajectory& tr, double t, Vec2 local) { return pointVelocity(tr.pose(t), tr.velocity(t), local); }
 
 // Cubic Hermite curve from p0 (tangent m0) to p1 (tangent m1), σ ∈ [0, 1].
 struct Hermite {
@@ -51,31 +50,29 @@ struct Hermite {
 
 double unwrapNear(double angle, double previous) { return previous + wrapAngle(angle - previous); }
 
-// An agent's sample during the push (t ≥ push_start): its centre fixed at `local` in the
-// frame of the object's commanded pose. `facing_offset` (object frame) is an omnidirectional
-// agent's heading relative to the object.
-ReferenceSample pushSample(const Trajectory& tr, AgentKind kind, double push_start, Vec2 local, double facing_offset,
-                           double t, const PoseCorrection& c, double theta_prev) {
+// An agent's sample during the push: its centre fixed at `local` in the frame of the object's
+// commanded pose. `facing_offset` (object frame) is an omnidirectional agent's heading
+// relative to the object.
+ReferenceSample pushSample(const PushInstant& m, AgentKind kind, Vec2 local, double facing_offset,
+                           const PoseCorrection& c, double theta_prev) {
   ReferenceSample s;
-  s.t = t;
-  const double tp = t - push_start;
-  const Pose2 po = tr.pose(tp);
+  s.t = m.t;
+  const Pose2& po = m.pose;
   const Vec2 p = Vec2{po.x + c.dx, po.y + c.dy} + rotate(local, po.theta + c.dtheta);
-  const Vec2 v = pointVelocity(tr, tp, local, c);
+  const Vec2 v = pointVelocity(po, m.velocity, local, c);
   s.x = p.x;
   s.y = p.y;
   s.v = norm(v);
   if (kind == AgentKind::DifferentialDrive) {
     s.theta = s.v > 0.0 ? unwrapNear(std::atan2(v.y, v.x), theta_prev) : theta_prev;
     // Heading rate by a central difference of the direction of motion.
-    const double fd = std::min(1e-4, 0.25 * tr.duration());
-    const double ta = std::max(tp - fd, 0.0), tb = std::min(tp + fd, tr.duration());
-    const Vec2 va = pointVelocity(tr, ta, local, advanced(c, ta - tp));
-    const Vec2 vb = pointVelocity(tr, tb, local, advanced(c, tb - tp));
+    const double ta = m.tp_before, tb = m.tp_after;
+    const Vec2 va = pointVelocity(m.pose_before, m.velocity_before, local, advanced(c, ta - m.tp));
+    const Vec2 vb = pointVelocity(m.pose_after, m.velocity_after, local, advanced(c, tb - m.tp));
     s.omega = tb > ta ? wrapAngle(std::atan2(vb.y, vb.x) - std::atan2(va.y, va.x)) / (tb - ta) : 0.0;
   } else {
     s.theta = unwrapNear(po.theta + c.dtheta + facing_offset, theta_prev);
-    s.omega = tr.velocity(tp).omega + c.dtheta_rate;
+    s.omega = m.velocity.omega + c.dtheta_rate;
   }
   return s;
 }
@@ -161,7 +158,7 @@ References makeReferences(const Trajectory& tr, const Configuration& cfg, const 
           s.omega = dth * sig_dot;
         }
       } else {
-        s = pushSample(tr, o.kind, refs.push_start, local, facing_offset, t, {}, theta_prev);
+        s = pushSample(pushInstant(tr, refs, t), o.kind, local, facing_offset, {}, theta_prev);
       }
       theta_prev = s.theta;
       ar.samples.push_back(s);
@@ -180,12 +177,35 @@ Vec2 agentOffset(const Trajectory& trajectory, const AgentReference& agent) {
   return rotate(Vec2{agent.contact.x - p0.x, agent.contact.y - p0.y}, -p0.theta);
 }
 
+PushInstant pushInstant(const Trajectory& trajectory, const References& references, double t) {
+  PushInstant m;
+  m.t = t;
+  m.tp = t - references.push_start;
+  m.pose = trajectory.pose(m.tp);
+  m.velocity = trajectory.velocity(m.tp);
+  const double fd = std::min(1e-4, 0.25 * trajectory.duration());
+  m.tp_before = std::max(m.tp - fd, 0.0);
+  m.tp_after = std::min(m.tp + fd, trajectory.duration());
+  m.pose_before = trajectory.pose(m.tp_before);
+  m.velocity_before = trajectory.velocity(m.tp_before);
+  m.pose_after = trajectory.pose(m.tp_after);
+  m.velocity_after = trajectory.velocity(m.tp_after);
+  m.initial_theta = trajectory.pose(0.0).theta;
+  return m;
+}
+
+ReferenceSample correctedPushSample(const PushInstant& instant, const References& references,
+                                    const AgentReference& agent, Vec2 offset, const PoseCorrection& correction,
+                                    double theta_near) {
+  const double facing_offset = wrapAngle(agent.contact.theta - instant.initial_theta);
+  return pushSample(instant, references.kind, offset, facing_offset, correction, theta_near);
+}
+
 ReferenceSample correctedPushSample(const Trajectory& trajectory, const References& references,
                                     const AgentReference& agent, Vec2 offset, double t,
                                     const PoseCorrection& correction, double theta_near) {
-  const double facing_offset = wrapAngle(agent.contact.theta - trajectory.pose(0.0).theta);
-  const double tc = std::clamp(t, references.push_start, references.push_end);
-  return pushSample(trajectory, references.kind, references.push_start, offset, facing_offset, tc, correction, theta_near);
+  PushInstant m = pushInstant(trajectory, references, std::clamp(t, references.push_start, references.push_end));
+  return correctedPushSample(m, references, agent, offset, correction, theta_near);
 }
 
 }  // namespace pushgrasp::planner

@@ -120,6 +120,7 @@ class ObjectFeedback {
   ObjectFeedbackOptions options_;
   std::vector<std::uint8_t> nodes_;
   std::vector<planner::Vec2> offsets_;
+  std::vector<planner::PushInstant> instants_;  ///< per reference index from push_first_
   std::size_t points_ = 0;            ///< reference length (longest robot)
   std::size_t push_first_ = 0;        ///< first index at or after push_start
   std::vector<Delta> schedule_;       ///< Δ per reference index

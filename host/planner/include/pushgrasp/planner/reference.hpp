@@ -83,6 +83,25 @@ struct PoseCorrection {
 /// the object at its initial pose at push_start).
 Vec2 agentOffset(const Trajectory& trajectory, const AgentReference& agent);
 
+/// The object's motion at one instant of the push — all the trajectory evaluations a corrected
+/// sample needs, so that callers re-making samples often (object feedback) compute them once.
+struct PushInstant {
+  double t = 0.0;                 ///< reference time [s]
+  double tp = 0.0;                ///< push time t − push_start [s]
+  Pose2 pose;                     ///< trajectory pose at tp
+  Twist2 velocity;                ///< world-frame twist at tp
+  double tp_before = 0.0, tp_after = 0.0;  ///< the heading-rate difference's instants
+  Pose2 pose_before, pose_after;
+  Twist2 velocity_before, velocity_after;
+  double initial_theta = 0.0;     ///< trajectory pose(0).theta
+};
+PushInstant pushInstant(const Trajectory& trajectory, const References& references, double t);
+
+/// correctedPushSample() from a precomputed instant (t = instant.t, within the push).
+ReferenceSample correctedPushSample(const PushInstant& instant, const References& references,
+                                    const AgentReference& agent, Vec2 offset, const PoseCorrection& correction,
+                                    double theta_near);
+
 /// The agent's reference sample at reference time t in [push_start, push_end], its centre at
 /// `offset` in the frame of the object's commanded pose (trajectory pose + correction). For
 /// differential drive θ is the direction of motion, unwrapped near `theta_near` (the previous
