@@ -10,22 +10,13 @@
 #include "pushgrasp/planner/planner.hpp"
 #include "pushgrasp/sim/emulated_mission.hpp"
 #include "pushgrasp/sim/object_feedback.hpp"
-#include "scenario_json.hpp"
+#include "diff_drive_plan.hpp"
 
 namespace {
 
 using namespace pushgrasp;
 
-planner::Plan diffDrivePlan(const std::string& scenario) {
-  planner::Scenario sc = cli::readScenario(std::string(PUSHGRASP_SOURCE_DIR) + "/" + scenario);
-  sc.agents.kind = planner::AgentKind::DifferentialDrive;
-  planner::SelectionOptions so;
-  so.samples = 200;
-  so.seed = 1;
-  planner::Plan plan = planner::planScenario(sc, so);
-  REQUIRE(plan.selection.status == planner::PlannerStatus::Solved);
-  return plan;
-}
+using testing::diffDrivePlan;
 
 double q16(std::int32_t raw) { return static_cast<double>(raw) / 65536.0; }
 

@@ -275,18 +275,23 @@ TEST_CASE("a streamed reference is executed against the board's step counters", 
   REQUIRE(!run.statuses.empty());
 
   // Telemetry: armed/running reports with an increasing executing index, then the end.
+  // Without -icount QEMU's SysTick follows the host clock: under load (CI, ASan) a report was
+  // seen with 0 instructions for its solve, so only some must be timed here; the instruction
+  // count itself is checked under -icount below.
   std::uint16_t last_index = 0;
   bool saw_running = false;
+  std::size_t timed_solves = 0;
   for (const auto& s : run.statuses) {
     if (s.state == proto::RobotState::running) {
       saw_running = true;
       CHECK(s.executing_index >= last_index);
       last_index = s.executing_index;
-      CHECK(s.mpc_solve_instructions > 0);
+      timed_solves += s.mpc_solve_instructions > 0 ? 1 : 0;
       CHECK(metres(s.tracking_error_m_q16) < 0.01);
     }
   }
   CHECK(saw_running);
+  CHECK(timed_solves > 0);
   CHECK(last_index > kPoints / 2);
   const proto::StatusReport& end = run.statuses.back();
   CHECK(end.stop_reason == proto::StopReason::end_of_reference);
