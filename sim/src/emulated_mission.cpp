@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <map>
 #include <memory>
 #include <numbers>
-#include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -97,18 +95,16 @@ MissionOutcome superviseMission(link::Fleet& fleet, const Mission& mission, cons
   MissionOutcome out;
   fleet.setIdleHook(opt.idle);
   std::map<std::uint8_t, TelemetryAccumulator> tel;
-  fleet.on_event = [&](std::uint8_t node, const std::string& what) {
+  // Events as "t=<bus time>s <who>: <what>".
+  const auto record = [&](const std::string& who, const std::string& what) {
     std::ostringstream s;
     s.setf(std::ios::fixed);
     s.precision(3);
-    s << "t=" << static_cast<double>(fleet.now()) * 1e-6 << "s ";
-    if (node == proto::kBroadcastNode) {
-      s << "all: ";
-    } else {
-      s << "node " << static_cast<int>(node) << ": ";
-    }
-    s << what;
+    s << "t=" << static_cast<double>(fleet.now()) * 1e-6 << "s " << who << ": " << what;
     out.events.push_back(s.str());
+  };
+  fleet.on_event = [&](std::uint8_t node, const std::string& what) {
+    record(node == proto::kBroadcastNode ? std::string("all") : "node " + std::to_string(node), what);
   };
   fleet.on_status = [&](std::uint8_t node, const proto::StatusReport& st) {
     TelemetryAccumulator& a = tel[node];
@@ -125,11 +121,11 @@ MissionOutcome superviseMission(link::Fleet& fleet, const Mission& mission, cons
   };
   if (opt.object_feedback) {
     opt.object_feedback->on_event = [&](double t, const std::string& what) {
-      std::ostringstream s;
-      s.setf(std::ios::fixed);
-      s.precision(3);
-      s << "t=" << static_cast<double>(fleet.now()) * 1e-6 << "s object (reference time " << t << " s): " << what;
-      out.events.push_back(s.str());
+      std::ostringstream who;
+      who.setf(std::ios::fixed);
+      who.precision(3);
+      who << "object (reference time " << t << " s)";
+      record(who.str(), what);
     };
   }
   std::size_t longest = 0;
@@ -319,6 +315,34 @@ MissionOutcome superviseMission(link::Fleet& fleet, const Mission& mission, cons
   return out;
 }
 
+EmulatedPoseSensor::EmulatedPoseSensor(const PoseSensorOptions& o) : options_(o), rng_(o.seed) {
+  if (!(o.rate_hz > 0.0 && o.rate_hz <= 1000.0) || !(o.latency >= 0.0 && o.latency <= 1.0) ||
+      !(o.position_noise >= 0.0 && o.position_noise <= 0.1) || !(o.angle_noise >= 0.0 && o.angle_noise <= 1.0))
+    throw std::invalid_argument(
+        "pose sensor: rate_hz must be in (0, 1000], latency in [0, 1] s, position_noise in [0, 0.1] m, "
+        "angle_noise in [0, 1] rad");
+  period_us_ = static_cast<std::uint64_t>(std::llround(1e6 / o.rate_hz));
+  latency_us_ = static_cast<std::uint64_t>(std::llround(o.latency * 1e6));
+}
+
+void EmulatedPoseSensor::step(const Emulator& emulator, std::uint64_t start_us, ObjectFeedback& feedback) {
+  if (start_us == 0) return;
+  const std::uint64_t now_us = emulator.nowUs();
+  const double t = (static_cast<double>(now_us) - static_cast<double>(start_us)) * 1e-6;
+  if (now_us >= next_us_ && (options_.fails_at < 0.0 || t < options_.fails_at)) {
+    Capture c{now_us + latency_us_, t, emulator.world().objectPose()};
+    c.pose.x += options_.position_noise * unit_noise_(rng_);
+    c.pose.y += options_.position_noise * unit_noise_(rng_);
+    c.pose.theta += options_.angle_noise * unit_noise_(rng_);
+    captures_.push_back(c);
+    next_us_ = std::max(next_us_ + period_us_, now_us);
+  }
+  while (!captures_.empty() && captures_.front().deliver_us <= now_us) {
+    feedback.observe(captures_.front().t, captures_.front().pose, options_.latency);
+    captures_.pop_front();
+  }
+}
+
 EmulatorDef emulatorForPlan(const planner::Plan& plan, const Mission& mission, const EmulatedMissionOptions& options) {
   EmulatorDef def = options.emulator;
   const planner::Object& object = plan.scenario.object;
@@ -346,13 +370,9 @@ EmulatedMissionResult runEmulatedMission(const planner::Plan& plan, const Emulat
   const planner::Trajectory& trajectory = plan.scenario.trajectory;
   std::optional<ObjectFeedback> feedback;
   link::FleetConfig fleet_config = options.fleet;
+  std::optional<EmulatedPoseSensor> sensor;
   if (options.object_feedback) {
-    const PoseSensorOptions& ps = options.pose_sensor;
-    if (!(ps.rate_hz > 0.0 && ps.rate_hz <= 1000.0) || !(ps.latency >= 0.0 && ps.latency <= 1.0) ||
-        !(ps.position_noise >= 0.0 && ps.position_noise <= 0.1) || !(ps.angle_noise >= 0.0 && ps.angle_noise <= 1.0))
-      throw std::invalid_argument(
-          "pose sensor: rate_hz must be in (0, 1000], latency in [0, 1] s, position_noise in [0, 0.1] m, "
-          "angle_noise in [0, 1] rad");
+    sensor.emplace(options.pose_sensor);
     feedback.emplace(plan, mission, *options.object_feedback);
     if (fleet_config.max_ahead_points == 0) fleet_config.max_ahead_points = requiredAheadPoints(mission);
   }
@@ -388,17 +408,6 @@ EmulatedMissionResult runEmulatedMission(const planner::Plan& plan, const Emulat
     const double a = u - static_cast<double>(k);
     return Eigen::Vector2d((1.0 - a) * at(k) + a * at(k + 1));
   };
-  // The pose sensor (motion capture stand-in): captures queued until their delivery time.
-  struct Capture {
-    std::uint64_t deliver_us;
-    double t;
-    Pose2 pose;
-  };
-  std::deque<Capture> captures;
-  std::mt19937_64 sensor_rng(options.pose_sensor.seed);
-  std::normal_distribution<double> unit_noise(0.0, 1.0);
-  std::uint64_t next_capture_us = 0;
-  const auto sensorPeriodUs = static_cast<std::uint64_t>(std::llround(1e6 / options.pose_sensor.rate_hz));
   for (std::size_t i = 0; i < n; ++i) {
     last_position[i] = emu.world().agentPosition(i);
     last_relative[i] = inObjectFrame(emu.world().objectPose(), last_position[i]);
@@ -418,22 +427,7 @@ EmulatedMissionResult runEmulatedMission(const planner::Plan& plan, const Emulat
     const World& w = emu.world();
     const double t = start == 0 ? -1.0 : (static_cast<double>(emu.nowUs()) - static_cast<double>(start)) * 1e-6;
     const Pose2 pose = w.objectPose();
-    if (feedback && start != 0) {
-      const PoseSensorOptions& ps = options.pose_sensor;
-      const std::uint64_t now_us = emu.nowUs();
-      if (now_us >= next_capture_us && (ps.fails_at < 0.0 || t < ps.fails_at)) {
-        Capture c{now_us + static_cast<std::uint64_t>(std::llround(ps.latency * 1e6)), t, pose};
-        c.pose.x += ps.position_noise * unit_noise(sensor_rng);
-        c.pose.y += ps.position_noise * unit_noise(sensor_rng);
-        c.pose.theta += ps.angle_noise * unit_noise(sensor_rng);
-        captures.push_back(c);
-        next_capture_us = std::max(next_capture_us + sensorPeriodUs, now_us);
-      }
-      while (!captures.empty() && captures.front().deliver_us <= now_us) {
-        feedback->observe(captures.front().t, captures.front().pose, options.pose_sensor.latency);
-        captures.pop_front();
-      }
-    }
+    if (sensor) sensor->step(emu, start, *feedback);
     const planner::Pose2 r = planner::objectPoseAt(trajectory, refs, std::max(0.0, t));
     const Pose2 ref{r.x, r.y, r.theta};
     const bool pushing = t > refs.push_start + 1e-9 && t <= refs.push_end + 1e-9;

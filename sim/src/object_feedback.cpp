@@ -52,7 +52,6 @@ void ObjectFeedbackOptions::validate() const {
   requireRange(gate_angle, 1e-3, 3.2, "gate_angle");
   requireRange(timeout, 0.01, 60.0, "timeout");
   requireRange(saturation_error, 1e-4, 1.0, "saturation_error");
-  requireRange(relax_rate, 0.0, 100.0, "relax_rate");
 }
 
 std::uint16_t requiredAheadPoints(const Mission& mission) {
@@ -140,12 +139,7 @@ void ObjectFeedback::observe(double t, const Pose2& pose, double age) {
   }
   rejecting_ = false;
   const double dt = have_pose_ ? std::clamp(t - last_t_, 0.0, options_.timeout) : 0.0;
-  if (saturated_) {
-    const double keep = std::exp(-options_.relax_rate * dt);
-    ix_ *= keep;
-    iy_ *= keep;
-    itheta_ *= keep;
-  } else {
+  if (!saturated_) {
     ix_ += ex * dt;
     iy_ += ey * dt;
     itheta_ += etheta * dt;
@@ -222,14 +216,14 @@ void ObjectFeedback::apply(link::Fleet& fleet, double t) {
   std::string lagging;
   for (const std::uint8_t node : nodes_) {
     const auto& st = fleet.robot(node).last_status;
-    if (st && st->state == proto::RobotState::running &&
-        static_cast<double>(st->tracking_error_m_q16) / 65536.0 > options_.saturation_error && lagging.empty())
-      lagging = "robot " + std::to_string(node) + " lags its reference by " +
-                num(static_cast<double>(st->tracking_error_m_q16) / 65536.0) + " m";
+    if (!lagging.empty() || !st || st->state != proto::RobotState::running) continue;
+    const double error = static_cast<double>(st->tracking_error_m_q16) / 65536.0;
+    if (error > options_.saturation_error)
+      lagging = "robot " + std::to_string(node) + " lags its reference by " + num(error) + " m";
   }
   if (!lagging.empty() && !saturated_) {
     ++summary_.saturations;
-    event(t, lagging + (options_.relax_rate > 0.0 ? ": relaxing" : ": holding") + " the correction (anti-windup)");
+    event(t, lagging + ": holding the correction (anti-windup)");
   }
   saturated_ = !lagging.empty();
   std::size_t committed = committed_;
@@ -261,8 +255,8 @@ void ObjectFeedback::apply(link::Fleet& fleet, double t) {
   };
   // Per axis in x and y: |Δ rate| ≤ √2 · max_rate overall, documented as a per-axis bound.
   for (std::size_t k = begin; k < end; ++k) {
-    const Delta p1 = k >= 1 ? scheduleAt(k - 1) : Delta{};
-    const Delta p2 = k >= 2 ? scheduleAt(k - 2) : Delta{};
+    const Delta p1 = k >= 1 ? schedule_[k - 1] : Delta{};
+    const Delta p2 = k >= 2 ? schedule_[k - 2] : Delta{};
     schedule_[k] = {axis(p2.dx, p1.dx, goal.dx, options_.max_rate, options_.max_accel),
                     axis(p2.dy, p1.dy, goal.dy, options_.max_rate, options_.max_accel),
                     axis(p2.dtheta, p1.dtheta, goal.dtheta, options_.max_angle_rate, options_.max_angle_accel)};
@@ -271,7 +265,12 @@ void ObjectFeedback::apply(link::Fleet& fleet, double t) {
   dirty_ = false;
 
   // Every robot's new points first, then the updates: no robot gets a partial correction.
-  std::vector<std::pair<std::size_t, std::vector<proto::ReferencePoint>>> updates;
+  struct Update {
+    std::size_t robot;
+    std::size_t from;
+    std::vector<proto::ReferencePoint> points;
+  };
+  std::vector<Update> updates;
   for (std::size_t i = 0; i < nodes_.size(); ++i) {
     const planner::AgentReference& agent = refs.agents[i];
     const std::size_t from = std::max<std::size_t>(fleet.firstUnsentIndex(nodes_[i]), push_first_);
@@ -286,13 +285,11 @@ void ObjectFeedback::apply(link::Fleet& fleet, double t) {
           planner::correctedPushSample(instants_[k - push_first_], refs, agent, offsets_[i], c, agent.samples[k].theta);
       points.push_back(toWirePoint(s, where));
     }
-    updates.emplace_back(i, std::move(points));
+    updates.push_back({i, from, std::move(points)});
   }
-  for (auto& [i, points] : updates) {
-    const std::size_t from = std::max<std::size_t>(fleet.firstUnsentIndex(nodes_[i]), push_first_);
-    if (fleet.updateReference(nodes_[i], static_cast<std::uint32_t>(from), points))
-      summary_.points_rewritten += points.size();
-  }
+  for (const Update& u : updates)
+    if (fleet.updateReference(nodes_[u.robot], static_cast<std::uint32_t>(u.from), u.points))
+      summary_.points_rewritten += u.points.size();
 }
 
 }  // namespace pushgrasp::sim

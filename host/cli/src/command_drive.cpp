@@ -131,17 +131,14 @@ int runDrive(const DriveOptions& o) {
   link::installInterruptHandler();
   const bool tty = !o.quiet && isatty(STDOUT_FILENO) != 0;
   sim::SuperviseOptions so;
-  std::uint64_t next_pose_us = 0;  // outlives the hooks (they run inside superviseMission)
+  // The emulator's world as the object's pose sensor: 50 Hz, exact, no latency.
+  std::optional<sim::EmulatedPoseSensor> world_poses;
+  if (feedback && o.object_pose == "sim") world_poses.emplace(sim::PoseSensorOptions{50.0, 0.0, 0.0, 0.0, 1, -1.0});
   if (emulator) {
     sim::Emulator* emu = emulator.get();
-    const bool world_poses = feedback && o.object_pose == "sim";
-    so.idle = [&, emu, world_poses] {
+    so.idle = [&, emu] {
       emu->step();
-      // The emulator's world as the object's pose sensor, 50 Hz once the team has a start time.
-      if (world_poses && fleet.startTimeUs() != 0 && emu->nowUs() >= next_pose_us) {
-        feedback->observe(referenceTime(0.0), emu->world().objectPose());
-        next_pose_us = emu->nowUs() + 20'000;
-      }
+      if (world_poses) world_poses->step(*emu, fleet.startTimeUs(), *feedback);
     };
   } else {
     so.idle = [] { std::this_thread::sleep_for(std::chrono::microseconds(500)); };

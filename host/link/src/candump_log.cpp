@@ -8,6 +8,7 @@
 namespace pushgrasp::link {
 
 namespace {
+using detail::decodeHexBytes;
 using detail::hexValue;
 constexpr const char* kHex = detail::kHexDigits;
 }  // namespace
@@ -123,13 +124,8 @@ std::optional<LoggedFrame> parseCandumpLine(std::string_view line) {
   if (!proto::isValidCanLength(f.len, f.fd)) {
     return std::nullopt;
   }
-  for (std::size_t i = 0; i < f.len; ++i) {
-    const int hi = hexValue(data[2 * i]);
-    const int lo = hexValue(data[2 * i + 1]);
-    if (hi < 0 || lo < 0) {
-      return std::nullopt;
-    }
-    f.data[i] = static_cast<std::uint8_t>((hi << 4) | lo);
+  if (!decodeHexBytes(data, f.data.data(), f.len)) {
+    return std::nullopt;
   }
   return out;
 }

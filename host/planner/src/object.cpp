@@ -1,18 +1,13 @@
 #include "pushgrasp/planner/object.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "numeric.hpp"
 
 namespace pushgrasp::planner {
 
-namespace {
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-}  // namespace
+using detail::fmt;
 
 void validate(const Object& object) {
   if (!(object.mass > 0.0) || !std::isfinite(object.mass)) {

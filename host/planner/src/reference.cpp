@@ -2,18 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "numeric.hpp"
 
 namespace pushgrasp::planner {
 
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+using detail::fmt;
 
 // The correction `c` a time `dt` later (its rates held).
 PoseCorrection advanced(const PoseCorrection& c, double dt) {

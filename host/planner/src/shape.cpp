@@ -7,21 +7,15 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
+
+#include "numeric.hpp"
 
 namespace pushgrasp::planner {
 
 namespace {
 
-// 10-point Gauss–Legendre on [−1, 1]: exact for polynomials of degree 19, so on the short,
-// analytic pieces of the ellipse's speed the arc length is exact to rounding.
-constexpr std::array<double, 5> kGlNodes{0.1488743389816312, 0.4333953941292472,
-                                         0.6794095682990244, 0.8650633666889845,
-                                         0.9739065285171717};
-constexpr std::array<double, 5> kGlWeights{0.2955242247147529, 0.2692667193099963,
-                                           0.2190863625159820, 0.1494513491505806,
-                                           0.0666713443086881};
+using detail::fmt;
 
 double wrapArc(double s, double perimeter) {
   double r = std::fmod(s, perimeter);
@@ -60,12 +54,6 @@ bool segmentsIntersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
          (o3 == 0 && onSeg(c, d, a)) || (o4 == 0 && onSeg(c, d, b));
 }
 
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 }  // namespace
 
 // Arc length of the ellipse (a cos t, b sin t) on a uniform grid of the parameter t.
@@ -80,12 +68,7 @@ struct Shape::EllipseTable {
     return std::sqrt(a * a * st * st + b * b * ct * ct);
   }
   double integrate(double t0, double t1) const {
-    const double half = 0.5 * (t1 - t0), mid = 0.5 * (t0 + t1);
-    double acc = 0.0;
-    for (std::size_t i = 0; i < kGlNodes.size(); ++i) {
-      acc += kGlWeights[i] * (speed(mid - half * kGlNodes[i]) + speed(mid + half * kGlNodes[i]));
-    }
-    return acc * half;
+    return detail::gaussLegendre([this](double t) { return speed(t); }, t0, t1);
   }
   void build(double ax, double by) {
     a = ax;

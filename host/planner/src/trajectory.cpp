@@ -3,35 +3,16 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+
+#include "numeric.hpp"
 
 namespace pushgrasp::planner {
 
 namespace {
 
-constexpr std::array<double, 5> kGlNodes{0.1488743389816312, 0.4333953941292472,
-                                         0.6794095682990244, 0.8650633666889845,
-                                         0.9739065285171717};
-constexpr std::array<double, 5> kGlWeights{0.2955242247147529, 0.2692667193099963,
-                                           0.2190863625159820, 0.1494513491505806,
-                                           0.0666713443086881};
-
-template <class F>
-double gaussLegendre(const F& f, double a, double b) {
-  const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
-  double acc = 0.0;
-  for (std::size_t i = 0; i < kGlNodes.size(); ++i) {
-    acc += kGlWeights[i] * (f(mid - half * kGlNodes[i]) + f(mid + half * kGlNodes[i]));
-  }
-  return acc * half;
-}
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
+using detail::fmt;
+using detail::gaussLegendre;
 
 void requirePositive(double v, const char* field, const char* unit) {
   if (!(v > 0.0) || !std::isfinite(v)) {

@@ -6,8 +6,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <optional>
+#include <random>
 #include <span>
 #include <string>
 #include <vector>
@@ -117,6 +119,31 @@ struct PoseSensorOptions {
   double angle_noise = 0.002;     ///< rad
   std::uint64_t seed = 1;
   double fails_at = -1.0;         ///< s after the start: no more poses (negative: never)
+};
+
+/// The emulator's motion capture (runEmulatedMission, `pushgrasp drive --object-pose sim`):
+/// call step() after every emulator step; once the team has a start time it captures the
+/// object's pose every 1/rate_hz, and hands each capture to the feedback `latency` later.
+class EmulatedPoseSensor {
+ public:
+  /// Throws std::invalid_argument naming the allowed ranges.
+  explicit EmulatedPoseSensor(const PoseSensorOptions& options);
+  /// start_us: the team's start on the bus clock (0: not started, nothing captured).
+  void step(const Emulator& emulator, std::uint64_t start_us, ObjectFeedback& feedback);
+
+ private:
+  struct Capture {
+    std::uint64_t deliver_us;
+    double t;  ///< reference time of the capture
+    Pose2 pose;
+  };
+  PoseSensorOptions options_;
+  std::uint64_t period_us_;
+  std::uint64_t latency_us_;
+  std::uint64_t next_us_ = 0;
+  std::deque<Capture> captures_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> unit_noise_{0.0, 1.0};
 };
 
 struct EmulatedMissionOptions {

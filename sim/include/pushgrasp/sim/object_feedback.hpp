@@ -57,10 +57,9 @@ struct ObjectFeedbackOptions {
   double gate_angle = 0.8;          ///< ... or turned farther than this [rad]
   double timeout = 0.5;             ///< no accepted pose this long during the push: hold Δ [s]
   /// Anti-windup: while a running robot reports a tracking error above this (it cannot follow
-  /// its reference: wheel saturation, a stalled motor) the integral is not grown but relaxed
-  /// at `relax_rate` [1/s], so the team is not asked for more than it can give.
+  /// its reference: wheel saturation, a stalled motor) the integral is held, so the team is not
+  /// asked for ever more than it can give. (Relaxing it instead measurably worsened the push.)
   double saturation_error = 0.02;   ///< [m]
-  double relax_rate = 0.0;          ///< [1/s] (0: hold the integral)
 
   /// Throws std::invalid_argument naming the field and its allowed range.
   void validate() const;
@@ -112,7 +111,6 @@ class ObjectFeedback {
   struct Delta {
     double dx = 0.0, dy = 0.0, dtheta = 0.0;
   };
-  Delta scheduleAt(std::size_t k) const { return k < schedule_.size() ? schedule_[k] : Delta{}; }
   void event(double t, const std::string& what);
   Delta target() const;
 
