@@ -6,15 +6,6 @@ namespace pushgrasp::stm32f4 {
 
 namespace {
 
-bool waitFor(Address address, std::uint32_t mask, std::uint32_t value, std::uint32_t loops) {
-  for (std::uint32_t i = 0; i < loops; ++i) {
-    if ((reg(address) & mask) == value) {
-      return true;
-    }
-  }
-  return false;
-}
-
 constexpr std::uint32_t kMaxStandardId = 0x7FF, kMaxExtendedId = 0x1FFFFFFF;
 
 }  // namespace

@@ -4,19 +4,6 @@
 
 namespace pushgrasp::stm32f4 {
 
-namespace {
-
-bool waitFor(Address address, std::uint32_t mask, std::uint32_t value, std::uint32_t loops) {
-  for (std::uint32_t i = 0; i < loops; ++i) {
-    if ((reg(address) & mask) == value) {
-      return true;
-    }
-  }
-  return false;
-}
-
-}  // namespace
-
 ClockTree configureClockTree168MHz(std::uint32_t hse_hz, bool hse_bypass,
                                    std::uint32_t max_wait_loops) {
   ClockTree tree{};

@@ -15,6 +15,17 @@ inline volatile std::uint32_t& reg(Address address) {
   return *reinterpret_cast<volatile std::uint32_t*>(address);
 }
 
+/// Polls until (reg(address) & mask) == value, at most `loops` reads (peripherals that never
+/// become ready — e.g. on QEMU, which models no RCC or CAN — must not hang the caller).
+inline bool waitFor(Address address, std::uint32_t mask, std::uint32_t value, std::uint32_t loops) {
+  for (std::uint32_t i = 0; i < loops; ++i) {
+    if ((reg(address) & mask) == value) {
+      return true;
+    }
+  }
+  return false;
+}
+
 constexpr std::uint32_t bit(unsigned n) { return std::uint32_t{1} << n; }
 
 // ---- Core peripherals (PM0214) ----------------------------------------------------------
