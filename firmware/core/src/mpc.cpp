@@ -188,6 +188,19 @@ template <int Shift>
   return v < lo ? lo : (v > hi ? hi : v);
 }
 
+// One step of the error dynamics, e_{k+1} = A_k e_k + B_k u_k with the inputs as wheel-speed
+// sum and difference (raw Q20); the new error is also stored in the stage.
+[[gnu::always_inline]] inline void propagate(MpcStage& s, std::int32_t t_over_b_q30, std::int32_t sum,
+                                             std::int32_t diff, std::int32_t& ex, std::int32_t& ey,
+                                             std::int32_t& eth) {
+  ex += hi32(s.a13_q32, eth) + hi32(s.c_half_q32, sum);
+  ey += hi32(s.a23_q32, eth) + hi32(s.s_half_q32, sum);
+  eth += mulShift<30>(t_over_b_q30, diff);
+  s.ex = Real::fromRaw(ex);
+  s.ey = Real::fromRaw(ey);
+  s.eth = Real::fromRaw(eth);
+}
+
 }  // namespace
 
 void Mpc::gradientStep() {
@@ -205,14 +218,7 @@ void Mpc::gradientStep() {
   std::int32_t eth = e0_.theta.raw();
   for (std::size_t k = 0; k < n; ++k) {
     MpcStage& s = stages_[k];
-    const std::int32_t sum = s.z_l.raw() + s.z_r.raw();
-    const std::int32_t diff = s.z_r.raw() - s.z_l.raw();
-    ex += hi32(s.a13_q32, eth) + hi32(s.c_half_q32, sum);
-    ey += hi32(s.a23_q32, eth) + hi32(s.s_half_q32, sum);
-    eth += mulShift<30>(tb, diff);
-    s.ex = Real::fromRaw(ex);
-    s.ey = Real::fromRaw(ey);
-    s.eth = Real::fromRaw(eth);
+    propagate(s, tb, s.z_l.raw() + s.z_r.raw(), s.z_r.raw() - s.z_l.raw(), ex, ey, eth);
   }
   // Backward (adjoint) pass: lambda_N = Q_N e_N, g_k = r z_k + B_k' lambda_{k+1},
   // lambda_k = Q e_k + A_k' lambda_{k+1}; the projected step and the momentum update of
@@ -255,14 +261,7 @@ std::uint32_t Mpc::finalCost() {
     MpcStage& s = stages_[k];
     const std::int32_t ul = s.u_l.raw();
     const std::int32_t ur = s.u_r.raw();
-    const std::int32_t sum = ul + ur;
-    const std::int32_t diff = ur - ul;
-    ex += hi32(s.a13_q32, eth) + hi32(s.c_half_q32, sum);
-    ey += hi32(s.a23_q32, eth) + hi32(s.s_half_q32, sum);
-    eth += mulShift<30>(tb, diff);
-    s.ex = Real::fromRaw(ex);
-    s.ey = Real::fromRaw(ey);
-    s.eth = Real::fromRaw(eth);
+    propagate(s, tb, ul + ur, ur - ul, ex, ey, eth);
     const bool last = k + 1 == n;
     const std::int32_t qp = (last ? d_.q_pos_n : d_.q_pos).raw();
     const std::int32_t qt = (last ? d_.q_th_n : d_.q_th).raw();
